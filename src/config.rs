@@ -1,0 +1,569 @@
+//! The typed configuration of one state point.
+//!
+//! Every parameter of the model (`MODEL.md`, Table I of the paper) lives here, with the
+//! paper's value as its default. The configuration is read from TOML, overridden field by
+//! field with `--set key=value` (by full dotted path or by the paper's symbol), checked for
+//! physical consistency, and written back as TOML that reads in again unchanged.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::fmt;
+
+/// The whole configuration of a run. `Config::default()` is the paper's first snapshot
+/// figure: dry disks, N = 250, A = 7, P = 120, γ_b = 0.1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    /// Seed of the ChaCha8 generator that places the disks.
+    pub seed: u64,
+    pub system: System,
+    pub drive: Drive,
+    /// Disk–disk contact parameters (Table I, "Particles").
+    pub particle: ContactParams,
+    /// Disk–wall contact parameters (Table I, "Wall").
+    pub wall: ContactParams,
+    pub bottom: Bottom,
+    pub capillary: Capillary,
+    pub contact: ContactModel,
+    pub numerics: Numerics,
+    pub protocol: Protocol,
+    pub order: Order,
+    pub output: Output,
+}
+
+/// The disks and their container.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct System {
+    /// Number of disks `N`.
+    pub disks: usize,
+    /// Disk diameter `σ` (the unit of length).
+    pub disk_diameter: f64,
+    /// Disk mass `m` (the unit of mass).
+    pub disk_mass: f64,
+    /// Container radius `R`.
+    pub container_radius: f64,
+}
+
+/// The swirling motion of the container: centre at `(A sin 2πt/P, A cos 2πt/P)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Drive {
+    /// Swirl amplitude `A`.
+    pub amplitude: f64,
+    /// Swirl period `P`.
+    pub period: f64,
+}
+
+/// Spring–dashpot parameters of one kind of contact (disk–disk or disk–wall).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactParams {
+    /// Normal stiffness `k_n`.
+    pub normal_stiffness: f64,
+    /// `k_t / k_n` (the paper: 2/7).
+    pub tangential_stiffness_ratio: f64,
+    /// Coulomb friction coefficient `μ`.
+    pub friction: f64,
+    /// Normal damping rate `γ_n`.
+    pub normal_damping: f64,
+    /// Tangential damping rate `γ_t`.
+    pub tangential_damping: f64,
+}
+
+impl ContactParams {
+    /// Tangential stiffness `k_t`.
+    pub fn tangential_stiffness(&self) -> f64 {
+        self.tangential_stiffness_ratio * self.normal_stiffness
+    }
+}
+
+/// Viscous drag of the container's bottom, `F_b = −γ_b m (v − v_c)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Bottom {
+    /// `γ_b`.
+    pub damping: f64,
+}
+
+/// Minimal capillary model of wet disks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Capillary {
+    /// Wet disks form capillary bridges; dry ones do not.
+    pub wet: bool,
+    /// Bridge force magnitude `C`.
+    pub strength: f64,
+    /// Surface gap `r_crit` beyond which a bridge ruptures.
+    pub rupture_distance: f64,
+}
+
+/// Which normal force law, for validation. The paper's model is `hertz`, unclamped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalLaw {
+    /// `F = sqrt(δ/d) (k δ − γ m_eff u)` — the paper's law.
+    Hertz,
+    /// `F = k δ − γ m_eff u` — the linear spring–dashpot, for validation.
+    Linear,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactModel {
+    pub normal_law: NormalLaw,
+    /// Clamp the normal force at zero (no attraction at the end of a damped contact).
+    pub clamp_normal: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Numerics {
+    /// Explicit time step. When absent, `dt = P / ceil(P / (t_c / steps_per_contact))`, so
+    /// that one drive period holds a whole number of steps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_step: Option<f64>,
+    /// Steps per linear contact time `t_c` when the time step is derived (the paper: 50).
+    pub steps_per_contact: f64,
+    /// Verlet-list skin: the list holds every pair closer than interaction range + skin, and
+    /// is rebuilt when some disk has moved more than half the skin.
+    pub skin: f64,
+}
+
+/// The protocol of a state point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Protocol {
+    /// Number of drive cycles (the paper: 100; the default here: 10, so that the default run
+    /// finishes in minutes; `swirl run --paper` sets 100).
+    pub cycles: u64,
+    /// Fraction of the cycles, at the end of the run, over which the order fractions are
+    /// averaged (the paper: the last 80 of 100).
+    pub average_fraction: f64,
+    /// Order-analysis samples per drive cycle.
+    pub samples_per_cycle: u64,
+}
+
+/// The q6 analysis and its classification rule.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Order {
+    /// Neighbour cutoff `r_q` (centre distance).
+    pub cutoff: f64,
+    /// q6 value of the hexagonal class centre (the six-bond star, 0.7408).
+    pub hexagonal_q6: f64,
+    /// q6 value of the square class centre (the four-bond star, 0.5863).
+    pub square_q6: f64,
+    /// Half-width of both class windows.
+    pub window: f64,
+    /// Disks with fewer neighbours are disordered.
+    pub min_neighbors: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Cycles (t/P) at which snapshots are written; the final state is always written.
+    pub snapshot_cycles: Vec<u64>,
+    /// Width and height of the PNG snapshots in pixels.
+    pub image_size: u32,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            seed: 1,
+            system: System::default(),
+            drive: Drive::default(),
+            particle: ContactParams {
+                normal_stiffness: 1e6,
+                tangential_stiffness_ratio: 2.0 / 7.0,
+                friction: 0.9,
+                normal_damping: 60.0,
+                tangential_damping: 0.0,
+            },
+            wall: ContactParams {
+                normal_stiffness: 1e6,
+                tangential_stiffness_ratio: 2.0 / 7.0,
+                friction: 0.5,
+                normal_damping: 60.0,
+                tangential_damping: 30.0,
+            },
+            bottom: Bottom::default(),
+            capillary: Capillary::default(),
+            contact: ContactModel::default(),
+            numerics: Numerics::default(),
+            protocol: Protocol::default(),
+            order: Order::default(),
+            output: Output::default(),
+        }
+    }
+}
+
+impl Default for System {
+    fn default() -> Self {
+        System {
+            disks: 250,
+            disk_diameter: 1.0,
+            disk_mass: 1.0,
+            container_radius: 12.25,
+        }
+    }
+}
+
+impl Default for Drive {
+    fn default() -> Self {
+        Drive {
+            amplitude: 7.0,
+            period: 120.0,
+        }
+    }
+}
+
+impl Default for Bottom {
+    fn default() -> Self {
+        Bottom { damping: 0.1 }
+    }
+}
+
+impl Default for Capillary {
+    fn default() -> Self {
+        Capillary {
+            wet: false,
+            strength: 10.0,
+            rupture_distance: 0.1,
+        }
+    }
+}
+
+impl Default for ContactModel {
+    fn default() -> Self {
+        ContactModel {
+            normal_law: NormalLaw::Hertz,
+            clamp_normal: false,
+        }
+    }
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            time_step: None,
+            steps_per_contact: 50.0,
+            skin: 0.3,
+        }
+    }
+}
+
+impl Default for Protocol {
+    fn default() -> Self {
+        Protocol {
+            cycles: 10,
+            average_fraction: 0.8,
+            samples_per_cycle: 20,
+        }
+    }
+}
+
+impl Default for Order {
+    fn default() -> Self {
+        Order {
+            cutoff: 1.2,
+            hexagonal_q6: 0.7408,
+            square_q6: 0.5863,
+            window: 0.03,
+            min_neighbors: 3,
+        }
+    }
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            snapshot_cycles: vec![1, 5, 25],
+            image_size: 800,
+        }
+    }
+}
+
+/// A configuration that cannot be read or run, with what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError(pub String);
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+/// The paper's symbols accepted by `--set`, with the field each one names.
+pub const SYMBOLS: &[(&str, &str)] = &[
+    ("A", "drive.amplitude"),
+    ("P", "drive.period"),
+    ("N", "system.disks"),
+    ("R", "system.container_radius"),
+    ("gamma_b", "bottom.damping"),
+    ("wet", "capillary.wet"),
+    ("C", "capillary.strength"),
+    ("r_crit", "capillary.rupture_distance"),
+    ("seed", "seed"),
+    ("cycles", "protocol.cycles"),
+];
+
+impl Config {
+    /// Parse a TOML document; `origin` names it in error messages.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Config, ConfigError> {
+        let config: Config =
+            toml::from_str(text).map_err(|e| ConfigError(format!("{origin}: {e}")))?;
+        config
+            .validate()
+            .map_err(|e| ConfigError(format!("{origin}: {e}")))?;
+        Ok(config)
+    }
+
+    /// The configuration as TOML that `from_toml` reads back to the same value.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a Config always serialises to TOML")
+    }
+
+    /// Apply `--set key=value` overrides in order. A key is a dotted path (`drive.period`)
+    /// or one of the paper's symbols (`P`); the value is a TOML value (`120`, `true`,
+    /// `"linear"`, `[1, 5]`), and a bare word is taken as a string.
+    pub fn with_overrides(&self, overrides: &[String]) -> Result<Config, ConfigError> {
+        let mut tree = toml::Value::try_from(self).expect("a Config always converts to TOML");
+        for item in overrides {
+            let (key, raw) = item.split_once('=').ok_or_else(|| {
+                ConfigError(format!("--set {item}: expected key=value, e.g. --set A=9.5"))
+            })?;
+            let key = key.trim();
+            let path = resolve_key(key)?;
+            let value = parse_value(raw.trim());
+            set_path(&mut tree, &path, value).map_err(|e| ConfigError(format!("--set {item}: {e}")))?;
+            // Check the type now, so that the message names the key that is wrong.
+            if let Err(e) = tree.clone().try_into::<Config>() {
+                return Err(ConfigError(format!("--set {item}: `{}`: {}", path.join("."), e.message())));
+            }
+        }
+        let config: Config = tree
+            .try_into()
+            .map_err(|e: toml::de::Error| ConfigError(format!("--set: {}", e.message())))?;
+        config
+            .validate()
+            .map_err(|e| ConfigError(format!("--set: {e}")))?;
+        Ok(config)
+    }
+
+    /// Linear contact time of a disk pair, `t_c = π (k_n/m_eff − γ_n²/4)^(−1/2)`, with
+    /// `m_eff = m/2`. `None` when the contact is overdamped.
+    pub fn contact_time(&self) -> Option<f64> {
+        let m_eff = self.system.disk_mass / 2.0;
+        let omega_sq = self.particle.normal_stiffness / m_eff
+            - self.particle.normal_damping * self.particle.normal_damping / 4.0;
+        (omega_sq > 0.0).then(|| PI / omega_sq.sqrt())
+    }
+
+    /// The time step of the run: the explicit one, or `t_c / steps_per_contact` rounded down
+    /// so that a drive period holds a whole number of steps.
+    pub fn time_step(&self) -> f64 {
+        match self.numerics.time_step {
+            Some(dt) => dt,
+            None => {
+                let target = self.contact_time().unwrap_or(f64::NAN) / self.numerics.steps_per_contact;
+                self.drive.period / (self.drive.period / target).ceil()
+            }
+        }
+    }
+
+    /// Steps in one drive period (rounded to the nearest whole number for explicit steps).
+    pub fn steps_per_cycle(&self) -> u64 {
+        (self.drive.period / self.time_step()).round().max(1.0) as u64
+    }
+
+    /// Filling fraction `N (σ/2)² / R²`.
+    pub fn filling_fraction(&self) -> f64 {
+        let s = &self.system;
+        s.disks as f64 * (s.disk_diameter / 2.0).powi(2) / (s.container_radius * s.container_radius)
+    }
+
+    /// Check ranges and physical consistency; the message names the offending key.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let err = |key: &str, msg: &str| Err(ConfigError(format!("{key}: {msg}")));
+        let positive = |key: &str, v: f64| -> Result<(), ConfigError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(ConfigError(format!("{key}: must be a finite number > 0, got {v}")))
+            }
+        };
+        let non_negative = |key: &str, v: f64| -> Result<(), ConfigError> {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(ConfigError(format!("{key}: must be a finite number >= 0, got {v}")))
+            }
+        };
+        let s = &self.system;
+        if s.disks == 0 {
+            return err("system.disks", "need at least one disk");
+        }
+        positive("system.disk_diameter", s.disk_diameter)?;
+        positive("system.disk_mass", s.disk_mass)?;
+        positive("system.container_radius", s.container_radius)?;
+        if s.container_radius <= s.disk_diameter / 2.0 {
+            return err(
+                "system.container_radius",
+                &format!(
+                    "a container of radius {} cannot hold a disk of diameter {}",
+                    s.container_radius, s.disk_diameter
+                ),
+            );
+        }
+        non_negative("drive.amplitude", self.drive.amplitude)?;
+        positive("drive.period", self.drive.period)?;
+        for (name, c) in [("particle", &self.particle), ("wall", &self.wall)] {
+            positive(&format!("{name}.normal_stiffness"), c.normal_stiffness)?;
+            positive(&format!("{name}.tangential_stiffness_ratio"), c.tangential_stiffness_ratio)?;
+            non_negative(&format!("{name}.friction"), c.friction)?;
+            non_negative(&format!("{name}.normal_damping"), c.normal_damping)?;
+            non_negative(&format!("{name}.tangential_damping"), c.tangential_damping)?;
+        }
+        non_negative("bottom.damping", self.bottom.damping)?;
+        non_negative("capillary.strength", self.capillary.strength)?;
+        non_negative("capillary.rupture_distance", self.capillary.rupture_distance)?;
+        positive("numerics.steps_per_contact", self.numerics.steps_per_contact)?;
+        non_negative("numerics.skin", self.numerics.skin)?;
+        let t_c = match self.contact_time() {
+            Some(t) => t,
+            None => {
+                return err(
+                    "particle.normal_damping",
+                    "the pair contact is overdamped (γ_n²/4 ≥ k_n/m_eff): no contact time t_c",
+                )
+            }
+        };
+        if let Some(dt) = self.numerics.time_step {
+            positive("numerics.time_step", dt)?;
+            if dt > t_c / 10.0 {
+                return err(
+                    "numerics.time_step",
+                    &format!("{dt} is above t_c/10 = {:.4e}: contacts would not be resolved", t_c / 10.0),
+                );
+            }
+        } else if self.numerics.steps_per_contact < 10.0 {
+            return err(
+                "numerics.steps_per_contact",
+                "fewer than 10 steps per contact time do not resolve a contact",
+            );
+        }
+        if self.protocol.cycles == 0 {
+            return err("protocol.cycles", "need at least one cycle");
+        }
+        if !(self.protocol.average_fraction > 0.0 && self.protocol.average_fraction <= 1.0) {
+            return err("protocol.average_fraction", "must lie in (0, 1]");
+        }
+        if self.protocol.samples_per_cycle == 0 {
+            return err("protocol.samples_per_cycle", "need at least one sample per cycle");
+        }
+        if self.protocol.samples_per_cycle > self.steps_per_cycle() {
+            return err("protocol.samples_per_cycle", "more samples than steps in a cycle");
+        }
+        positive("order.cutoff", self.order.cutoff)?;
+        non_negative("order.window", self.order.window)?;
+        if self.output.image_size < 16 || self.output.image_size > 8192 {
+            return err("output.image_size", "must lie between 16 and 8192 pixels");
+        }
+        Ok(())
+    }
+}
+
+/// Map a `--set` key to its dotted path, accepting the paper's symbols.
+fn resolve_key(key: &str) -> Result<Vec<String>, ConfigError> {
+    let dotted = SYMBOLS
+        .iter()
+        .find(|(symbol, _)| *symbol == key)
+        .map(|(_, path)| *path)
+        .unwrap_or(key);
+    let known = all_keys();
+    if known.iter().any(|k| k == dotted) {
+        return Ok(dotted.split('.').map(str::to_owned).collect());
+    }
+    let mut candidates: Vec<&str> = known.iter().map(String::as_str).collect();
+    candidates.extend(SYMBOLS.iter().map(|(s, _)| *s));
+    let nearest = candidates
+        .iter()
+        .min_by_key(|c| strsim::levenshtein(c, key))
+        .copied()
+        .unwrap_or("");
+    Err(ConfigError(format!(
+        "--set {key}: unknown key; did you mean `{nearest}`? (`swirl config` lists every key)"
+    )))
+}
+
+/// Every settable dotted path of the configuration (leaves of the default TOML tree, plus
+/// the optional time step).
+pub fn all_keys() -> Vec<String> {
+    fn walk(prefix: &str, value: &toml::Value, out: &mut Vec<String>) {
+        if let toml::Value::Table(table) = value {
+            for (k, v) in table {
+                let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                walk(&path, v, out);
+            }
+        } else {
+            out.push(prefix.to_owned());
+        }
+    }
+    let tree = toml::Value::try_from(Config::default()).expect("default converts");
+    let mut keys = Vec::new();
+    walk("", &tree, &mut keys);
+    keys.push("numerics.time_step".to_owned());
+    keys
+}
+
+fn parse_value(raw: &str) -> toml::Value {
+    match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
+        Ok(mut table) => table.remove("v").expect("just parsed"),
+        Err(_) => toml::Value::String(raw.to_owned()),
+    }
+}
+
+fn set_path(tree: &mut toml::Value, path: &[String], value: toml::Value) -> Result<(), String> {
+    let (last, parents) = path.split_last().expect("paths are never empty");
+    let mut node = tree;
+    for part in parents {
+        node = node
+            .as_table_mut()
+            .and_then(|t| t.get_mut(part))
+            .ok_or_else(|| format!("no section `{part}`"))?;
+    }
+    let table = node.as_table_mut().ok_or("not a section")?;
+    // An integer given for a float field (`A=9`) is meant as that float.
+    let value = match (table.get(last), value) {
+        (Some(toml::Value::Float(_)), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
+        (None, toml::Value::Integer(i)) if last == "time_step" => toml::Value::Float(i as f64),
+        (_, v) => v,
+    };
+    table.insert(last.clone(), value);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_time_step_is_contact_time_over_fifty_rounded_to_whole_periods() {
+        let c = Config::default();
+        let t_c = c.contact_time().unwrap();
+        assert!((t_c - 2.221941e-3).abs() < 1e-9, "t_c = {t_c}");
+        let dt = c.time_step();
+        assert!(dt <= t_c / 50.0 && dt > t_c / 50.0 * (1.0 - 1e-6));
+        assert_eq!(c.steps_per_cycle() as f64 * dt, c.drive.period);
+    }
+
+    #[test]
+    fn filling_fraction_of_the_default_is_the_papers_042() {
+        assert!((Config::default().filling_fraction() - 0.4165).abs() < 1e-4);
+    }
+}

@@ -1,0 +1,33 @@
+//! Minimal capillary model: a hysteretic, constant-force liquid bridge between wet disks.
+
+/// Bridge parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BridgeLaw {
+    /// Attraction magnitude `C`.
+    pub strength: f64,
+    /// Surface gap `r_crit` beyond which the bridge ruptures.
+    pub rupture_distance: f64,
+}
+
+/// The bridge force of one step and whether the bridge exists after it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BridgeOutcome {
+    /// Attraction magnitude along the line of centres (the force on i is `−attraction · n`).
+    pub attraction: f64,
+    /// The bridge exists after this step.
+    pub bridge: bool,
+}
+
+/// Bridge of a pair at surface gap `g = r − (σ_i + σ_j)/2` (negative in overlap).
+///
+/// A bridge forms only at contact (`g < 0`); once formed it pulls with `C` during overlap and
+/// after separation until `g > r_crit`, when it ruptures and stays absent until the next
+/// contact. Two disks closer than `r_crit` that have not touched feel nothing.
+#[inline]
+pub fn bridge_force(law: &BridgeLaw, gap: f64, bridge_before: bool) -> BridgeOutcome {
+    let bridge = gap < 0.0 || (bridge_before && gap <= law.rupture_distance);
+    BridgeOutcome {
+        attraction: if bridge { law.strength } else { 0.0 },
+        bridge,
+    }
+}

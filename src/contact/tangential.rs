@@ -1,0 +1,57 @@
+//! Tangential force with a history spring and Coulomb truncation.
+
+use super::SpringDashpot;
+
+/// The tangential force of one step and the contact's new shear displacement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TangentialOutcome {
+    /// Force on i along the tangent `t`.
+    pub force: f64,
+    /// Shear displacement `ξ` after this step.
+    pub shear_displacement: f64,
+    /// The Coulomb limit truncated the force.
+    pub sliding: bool,
+}
+
+/// Tangential force on i along `t` for one step of a contact's life.
+///
+/// The shear displacement grows by the contact-point slip, `ξ ← ξ + u_t dt`; the trial force
+/// is `F_t = f (−k_t ξ − γ_t m_eff u_t)`. When `|F_t| > μ |F_n|` (the whole normal force,
+/// spring plus dashpot), the force is set to `μ |F_n| sign(F_t)` and `ξ` rescaled so that
+/// spring plus dashpot give exactly that force, `ξ = −(F_t/f + γ_t m_eff u_t)/k_t`. This
+/// rescaling cannot create energy in oblique impacts (VALIDATION.md §4.3), unlike setting the
+/// spring alone to the limit whenever the dashpot causes the excess.
+#[inline]
+pub fn tangential_force(
+    law: &SpringDashpot,
+    contact_factor: f64,
+    shear_before: f64,
+    tangential_velocity: f64,
+    effective_mass: f64,
+    normal_force: f64,
+    time_step: f64,
+) -> TangentialOutcome {
+    let shear = shear_before + tangential_velocity * time_step;
+    let dashpot = law.tangential_damping * effective_mass * tangential_velocity;
+    let trial = contact_factor * (-law.tangential_stiffness * shear - dashpot);
+    let limit = law.friction * normal_force.abs();
+    if trial.abs() > limit {
+        let force = limit.copysign(trial);
+        let shear = if contact_factor > 0.0 {
+            -(force / contact_factor + dashpot) / law.tangential_stiffness
+        } else {
+            0.0
+        };
+        TangentialOutcome {
+            force,
+            shear_displacement: shear,
+            sliding: true,
+        }
+    } else {
+        TangentialOutcome {
+            force: trial,
+            shear_displacement: shear,
+            sliding: false,
+        }
+    }
+}

@@ -1,0 +1,51 @@
+//! Initial states: random non-overlapping placement from the seed.
+
+use crate::config::Config;
+use crate::state::Container;
+use crate::Vec2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Attempts per disk before random insertion gives up.
+pub const ATTEMPTS_PER_DISK: usize = 100_000;
+
+/// Place `N` disks at uniformly random, non-overlapping positions fully inside the container
+/// at `t = 0` (centre `(0, A)`), by random sequential insertion with a ChaCha8 generator
+/// seeded from `config.seed`. Fails with a message when a disk cannot be placed; random
+/// insertion of equal disks jams near a filling fraction of 0.55, so dense systems must
+/// start from a snapshot (`--init`).
+pub fn random_positions(config: &Config) -> Result<Vec<Vec2>, String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let sigma = config.system.disk_diameter;
+    let inner = config.system.container_radius - 0.5 * sigma;
+    let centre = Container::new(config).centre(0.0);
+    let n = config.system.disks;
+    let mut placed: Vec<Vec2> = Vec::with_capacity(n);
+    for k in 0..n {
+        let mut found = None;
+        for _ in 0..ATTEMPTS_PER_DISK {
+            // Uniform in the square, kept if inside the circle: uniform in the disk.
+            let p = Vec2::new(rng.gen_range(-inner..=inner), rng.gen_range(-inner..=inner));
+            if p.norm_squared() > inner * inner {
+                continue;
+            }
+            if placed.iter().all(|q| (p - q).norm_squared() >= sigma * sigma) {
+                found = Some(p);
+                break;
+            }
+        }
+        match found {
+            Some(p) => placed.push(p),
+            None => {
+                return Err(format!(
+                    "could not place disk {} of {n} without overlap after {ATTEMPTS_PER_DISK} \
+                     random attempts (filling fraction {:.3}); random insertion jams near 0.55: \
+                     use fewer disks, a larger container, or start from a snapshot with --init",
+                    k + 1,
+                    config.filling_fraction()
+                ))
+            }
+        }
+    }
+    Ok(placed.into_iter().map(|p| p + centre).collect())
+}

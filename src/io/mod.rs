@@ -1,0 +1,4 @@
+//! Reading and writing: extended XYZ snapshots, PNG pictures, the run's summary and series.
+
+pub mod picture;
+pub mod xyz;

@@ -1,0 +1,244 @@
+//! Extended XYZ snapshots, as OVITO and ASE read and write them.
+
+use crate::order::DiskOrder;
+use crate::state::World;
+use crate::Vec2;
+use std::fmt::Write as _;
+
+/// Disks read from an XYZ file: positions always, velocities and spins where the file has
+/// them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SnapshotDisks {
+    pub positions: Vec<Vec2>,
+    pub velocities: Option<Vec<Vec2>>,
+    pub spins: Option<Vec<f64>>,
+}
+
+/// An XYZ file that cannot be read, with the line at fault (1-based).
+#[derive(Debug, Clone, PartialEq)]
+pub struct XyzError {
+    pub line: usize,
+    pub message: String,
+}
+
+impl std::fmt::Display for XyzError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "line {}: {}", self.line, self.message)
+    }
+}
+
+impl std::error::Error for XyzError {}
+
+/// The extended XYZ text of a frame: one line per disk with species `X` (a dummy element),
+/// id, position (z = 0), velocity, spin, q6, neighbour count and class. The comment line
+/// carries the time, the cycle `t/P` and the container's centre and radius.
+pub fn write_frame(world: &World, orders: &[DiskOrder]) -> String {
+    let d = &world.disks;
+    let t = world.time();
+    let c = world.container.centre(t);
+    let mut s = String::with_capacity(120 * (d.len() + 2));
+    let _ = writeln!(s, "{}", d.len());
+    let _ = writeln!(
+        s,
+        "Properties=species:S:1:id:I:1:pos:R:3:velo:R:2:omega:R:1:q6:R:1:neighbors:I:1:class:S:1 \
+         Time={t:.10} cycle={:.6} step={} container_centre=\"{:.10} {:.10}\" container_radius={} pbc=\"F F F\"",
+        t / world.container.period,
+        world.step,
+        c.x,
+        c.y,
+        world.container.radius
+    );
+    for i in 0..d.len() {
+        let o = orders[i];
+        let _ = writeln!(
+            s,
+            "X {} {:.12} {:.12} 0 {:.12e} {:.12e} {:.12e} {:.8} {} {}",
+            i + 1,
+            d.position[i].x,
+            d.position[i].y,
+            d.velocity[i].x,
+            d.velocity[i].y,
+            d.spin[i],
+            o.q6,
+            o.neighbors,
+            o.class.name()
+        );
+    }
+    s
+}
+
+/// A column group of the `Properties` key: name, type letter, number of columns.
+#[derive(Debug, Clone)]
+struct Property {
+    name: String,
+    kind: char,
+    count: usize,
+}
+
+/// Read the first frame of an XYZ or extended XYZ file. Positions may have two or three
+/// components (z is ignored), a `Lattice` and any other comment keys are ignored, extra
+/// columns may come in any order, and a plain XYZ file (`species x y [z]`, no
+/// `Properties`) is accepted.
+pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
+    let mut lines = text.lines();
+    let err = |line: usize, message: String| XyzError { line, message };
+    let first = lines.next().ok_or_else(|| err(1, "empty file".into()))?;
+    let n: usize = first
+        .trim()
+        .parse()
+        .map_err(|_| err(1, format!("expected the number of disks, found `{}`", first.trim())))?;
+    if n == 0 {
+        return Err(err(1, "the frame holds no disks".into()));
+    }
+    let comment = lines.next().ok_or_else(|| err(2, "missing comment line".into()))?;
+    let properties = match comment_value(comment, "Properties") {
+        Some(spec) => Some(parse_properties(&spec).map_err(|m| err(2, m))?),
+        None => None,
+    };
+
+    let mut positions = Vec::with_capacity(n);
+    let mut velocities = Vec::with_capacity(n);
+    let mut spins = Vec::with_capacity(n);
+    let layout = properties.as_ref().map(|p| Layout::new(p)).transpose().map_err(|m| err(2, m))?;
+    for k in 0..n {
+        let line_no = k + 3;
+        let line = lines
+            .next()
+            .ok_or_else(|| err(line_no, format!("file ends after {k} of {n} disks")))?;
+        let tokens: Vec<&str> = line.split_whitespace().collect();
+        let number = |idx: usize| -> Result<f64, XyzError> {
+            let tok = tokens.get(idx).ok_or_else(|| err(line_no, format!("missing column {}", idx + 1)))?;
+            let v: f64 = tok
+                .parse()
+                .map_err(|_| err(line_no, format!("column {}: `{tok}` is not a number", idx + 1)))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(err(line_no, format!("column {}: `{tok}` is not finite", idx + 1)))
+            }
+        };
+        match &layout {
+            Some(l) => {
+                if tokens.len() != l.columns {
+                    return Err(err(
+                        line_no,
+                        format!("expected {} columns (Properties), found {}", l.columns, tokens.len()),
+                    ));
+                }
+                positions.push(Vec2::new(number(l.pos)?, number(l.pos + 1)?));
+                if let Some(v) = l.velocity {
+                    velocities.push(Vec2::new(number(v)?, number(v + 1)?));
+                }
+                if let Some(w) = l.spin {
+                    spins.push(number(w)?);
+                }
+            }
+            None => {
+                // Plain XYZ: `species x y [z]`, or bare `x y [z]`.
+                let start = usize::from(tokens.first().is_some_and(|t| t.parse::<f64>().is_err()));
+                let coords = tokens.len().saturating_sub(start);
+                if !(2..=3).contains(&coords) {
+                    return Err(err(
+                        line_no,
+                        format!("expected `species x y [z]`, found {} columns", tokens.len()),
+                    ));
+                }
+                positions.push(Vec2::new(number(start)?, number(start + 1)?));
+            }
+        }
+    }
+    let has_velocity = layout.as_ref().is_some_and(|l| l.velocity.is_some());
+    let has_spin = layout.as_ref().is_some_and(|l| l.spin.is_some());
+    Ok(SnapshotDisks {
+        positions,
+        velocities: has_velocity.then_some(velocities),
+        spins: has_spin.then_some(spins),
+    })
+}
+
+/// Where the columns we use start.
+struct Layout {
+    columns: usize,
+    pos: usize,
+    velocity: Option<usize>,
+    spin: Option<usize>,
+}
+
+impl Layout {
+    fn new(props: &[Property]) -> Result<Layout, String> {
+        let mut col = 0;
+        let (mut pos, mut velocity, mut spin) = (None, None, None);
+        for p in props {
+            let name = p.name.to_ascii_lowercase();
+            let real = p.kind == 'R';
+            match name.as_str() {
+                "pos" | "positions" | "position" if real && (2..=3).contains(&p.count) => pos = Some(col),
+                "velo" | "vel" | "velocity" | "velocities" if real && (2..=3).contains(&p.count) => {
+                    velocity = Some(col)
+                }
+                // A three-component angular velocity keeps its z component.
+                "omega" | "spin" | "angular_velocity" | "angular_velocities" if real => {
+                    spin = Some(col + if p.count == 3 { 2 } else { 0 })
+                }
+                _ => {}
+            }
+            col += p.count;
+        }
+        Ok(Layout {
+            columns: col,
+            pos: pos.ok_or("Properties has no real `pos` column with 2 or 3 components")?,
+            velocity,
+            spin,
+        })
+    }
+}
+
+fn parse_properties(spec: &str) -> Result<Vec<Property>, String> {
+    let parts: Vec<&str> = spec.split(':').collect();
+    if parts.len() % 3 != 0 || parts.is_empty() {
+        return Err(format!("Properties `{spec}` is not a list of name:type:count"));
+    }
+    parts
+        .chunks(3)
+        .map(|c| {
+            let kind = match c[1] {
+                "S" | "R" | "I" | "L" => c[1].chars().next().expect("non-empty"),
+                other => return Err(format!("Properties: unknown column type `{other}` of `{}`", c[0])),
+            };
+            let count: usize = c[2]
+                .parse()
+                .ok()
+                .filter(|&n| n >= 1)
+                .ok_or_else(|| format!("Properties: bad column count `{}` of `{}`", c[2], c[0]))?;
+            Ok(Property {
+                name: c[0].to_owned(),
+                kind,
+                count,
+            })
+        })
+        .collect()
+}
+
+/// The value of `key=value` or `key="value with spaces"` in an extended XYZ comment line.
+fn comment_value(comment: &str, key: &str) -> Option<String> {
+    let mut rest = comment.trim();
+    while !rest.is_empty() {
+        let eq = rest.find('=')?;
+        let k = rest[..eq].trim();
+        let after = &rest[eq + 1..];
+        let (value, remainder) = if let Some(stripped) = after.strip_prefix('"') {
+            let end = stripped.find('"')?;
+            (&stripped[..end], &stripped[end + 1..])
+        } else {
+            let end = after.find(char::is_whitespace).unwrap_or(after.len());
+            (&after[..end], &after[end..])
+        };
+        // The key is the last word before `=`.
+        let k = k.rsplit(char::is_whitespace).next().unwrap_or(k);
+        if k.eq_ignore_ascii_case(key) {
+            return Some(value.to_owned());
+        }
+        rest = remainder.trim_start();
+    }
+    None
+}

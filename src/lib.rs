@@ -1,0 +1,31 @@
+//! # swirl
+//!
+//! A deterministic discrete-element engine for dry and wet granular disks in a circular
+//! container swirled on a circle (Krinninger, Fischer & Fortini, "Order-disorder transition
+//! in swirled granular disks"). The model is specified in `docs/MODEL.md` of this
+//! repository: Hertzian normal contacts with a `sqrt(δ/d)` factor, tangential springs with
+//! history and Coulomb truncation, a viscous bottom, a frictional moving wall, hysteretic
+//! capillary bridges for wet disks, velocity Verlet at `dt = t_c/50`, and a per-disk q6 bond
+//! order that classifies disks as hexagonal, square or disordered.
+//!
+//! ## The determinism promise
+//! The same configuration and seed give the same bits on every run, in debug and release
+//! builds, whatever the thread count: a run is serial, forces are accumulated in a fixed
+//! order (pairs by key, then wall and bottom disk by disk), the generator is ChaCha8, the
+//! drive's sine and cosine come from the pure-Rust `libm`, and no fused multiply-add is
+//! used. [`checksum::state_checksum`] hashes the state's bits to show it.
+
+pub mod checksum;
+pub mod config;
+pub mod contact;
+pub mod history;
+pub mod init;
+pub mod io;
+pub mod neighbors;
+pub mod order;
+pub mod run;
+pub mod state;
+pub mod step;
+
+/// A 2D vector of the plane of the disks.
+pub type Vec2 = nalgebra::Vector2<f64>;

@@ -1,0 +1,245 @@
+//! The protocol of one state point: initial state, cycles of stepping, order sampling,
+//! snapshots, and the averages over the final part of the run.
+
+use crate::checksum::state_checksum;
+use crate::config::Config;
+use crate::order::{fractions, DiskOrder, OrderAnalysis};
+use crate::state::{Disks, World};
+use crate::step::{ForceStats, Stepper};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// One row of the time series.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    pub step: u64,
+    pub time: f64,
+    /// `t / P`
+    pub cycle: f64,
+    pub f_hex: f64,
+    pub f_sq: f64,
+    /// Translational kinetic energy in the lab frame.
+    pub kinetic_energy: f64,
+    pub rotational_energy: f64,
+    /// Disk pairs in contact.
+    pub contacts: usize,
+    pub wall_contacts: usize,
+    pub bridges: usize,
+}
+
+/// A mean over the averaging window with its standard error. Samples a few steps apart are
+/// correlated, so the error is that of the per-cycle means (one block per cycle):
+/// `sd(block means) / sqrt(blocks)`; it is absent with fewer than two blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    pub mean: f64,
+    pub standard_error: Option<f64>,
+    pub blocks: usize,
+}
+
+impl Estimate {
+    pub fn from_blocks(block_means: &[f64]) -> Estimate {
+        let n = block_means.len();
+        let mean = block_means.iter().sum::<f64>() / n.max(1) as f64;
+        let standard_error = (n >= 2).then(|| {
+            let var = block_means.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+            (var / n as f64).sqrt()
+        });
+        Estimate {
+            mean,
+            standard_error,
+            blocks: n,
+        }
+    }
+}
+
+/// Extremes over every step of a run: the numerical health of the run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Extremes {
+    /// Largest pair overlap seen, in units of σ.
+    pub max_pair_overlap: f64,
+    /// Largest wall overlap seen, in units of σ.
+    pub max_wall_overlap: f64,
+    /// Most disks outside the container at one step (must be 0).
+    pub max_disks_outside: usize,
+    /// Most pair contacts at one step.
+    pub max_contacts: usize,
+    /// Most bridges at one step.
+    pub max_bridges: usize,
+}
+
+impl Extremes {
+    fn absorb(&mut self, s: &ForceStats) {
+        self.max_pair_overlap = self.max_pair_overlap.max(s.max_pair_overlap);
+        self.max_wall_overlap = self.max_wall_overlap.max(s.max_wall_overlap);
+        self.max_disks_outside = self.max_disks_outside.max(s.outside);
+        self.max_contacts = self.max_contacts.max(s.contacts);
+        self.max_bridges = self.max_bridges.max(s.bridges);
+    }
+}
+
+/// Everything `summary.json` holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    pub config: Config,
+    /// Where the disks came from: `random (seed N)` or the snapshot's path.
+    pub initial_state: String,
+    pub time_step: f64,
+    pub contact_time: f64,
+    pub steps_per_cycle: u64,
+    pub steps: u64,
+    pub cycles: u64,
+    /// Cycles in the averaging window (the last ones).
+    pub averaged_cycles: u64,
+    pub samples: usize,
+    pub f_hex: Estimate,
+    pub f_sq: Estimate,
+    pub extremes: Extremes,
+    pub neighbor_rebuilds: u64,
+    /// Pairs with history that a neighbour rebuild lost (must be 0).
+    pub lost_history: usize,
+    pub wall_time_seconds: f64,
+    pub ns_per_particle_step: f64,
+    pub steps_per_second: f64,
+    /// SHA-256 of the final state (layout in `checksum.rs` and ARCHITECTURE.md).
+    pub checksum: String,
+}
+
+/// What a run reports as it goes. The engine calls these; they only read.
+pub trait Observer {
+    fn sample(&mut self, _sample: &Sample) -> std::io::Result<()> {
+        Ok(())
+    }
+    /// A snapshot at a whole cycle, with the order of every disk.
+    fn snapshot(&mut self, _cycle: u64, _world: &World, _orders: &[DiskOrder]) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn progress(&mut self, _step: u64, _total: u64) {}
+}
+
+/// An observer that keeps nothing.
+pub struct Silent;
+impl Observer for Silent {}
+
+/// Steps at which the order is sampled: `samples_per_cycle` evenly spaced steps in every
+/// cycle, the last one at the cycle's end.
+fn sample_step(config: &Config, index: u64) -> u64 {
+    let spc = config.steps_per_cycle();
+    let per = config.protocol.samples_per_cycle;
+    let (cycle, j) = (index / per, index % per + 1);
+    cycle * spc + j * spc / per
+}
+
+/// Run one state point from `disks` to the end of the protocol.
+pub fn run_state_point(
+    config: &Config,
+    disks: Disks,
+    initial_state: &str,
+    observer: &mut dyn Observer,
+) -> std::io::Result<RunSummary> {
+    let spc = config.steps_per_cycle();
+    let cycles = config.protocol.cycles;
+    let total = cycles * spc;
+    let averaged_cycles = ((config.protocol.average_fraction * cycles as f64).round() as u64).clamp(1, cycles);
+    let first_averaged_cycle = cycles - averaged_cycles;
+    let mut snapshot_cycles: Vec<u64> = config
+        .output
+        .snapshot_cycles
+        .iter()
+        .copied()
+        .filter(|&c| c >= 1 && c <= cycles)
+        .chain([cycles])
+        .collect();
+    snapshot_cycles.sort_unstable();
+    snapshot_cycles.dedup();
+
+    let mut world = World::new(config, disks);
+    let mut stepper = Stepper::new(config);
+    stepper.prepare(&mut world);
+    let mut analysis = OrderAnalysis::default();
+    let mut extremes = Extremes::default();
+    extremes.absorb(&stepper.stats);
+
+    let period = config.drive.period;
+    let take_sample = |world: &World, stats: &ForceStats, analysis: &mut OrderAnalysis| {
+        let orders = analysis.analyze(&world.disks.position, &config.order);
+        let f = fractions(&orders);
+        let time = world.time();
+        (
+            Sample {
+                step: world.step,
+                time,
+                cycle: time / period,
+                f_hex: f.hexagonal,
+                f_sq: f.square,
+                kinetic_energy: world.disks.kinetic_energy(),
+                rotational_energy: world.disks.rotational_energy(),
+                contacts: stats.contacts,
+                wall_contacts: stats.wall_contacts,
+                bridges: stats.bridges,
+            },
+            orders,
+        )
+    };
+
+    let (first, _) = take_sample(&world, &stepper.stats, &mut analysis);
+    observer.sample(&first)?;
+    let mut samples = 1;
+    let mut block_hex = vec![0.0; averaged_cycles as usize];
+    let mut block_sq = vec![0.0; averaged_cycles as usize];
+
+    let progress_every = (spc / 200).max(1);
+    let mut sample_index = 0;
+    let mut next_snapshot = snapshot_cycles.iter().peekable();
+    let started = Instant::now();
+    while world.step < total {
+        let next_sample = sample_step(config, sample_index);
+        let next_progress = (world.step / progress_every + 1) * progress_every;
+        let target = next_sample.min(next_progress).min(total);
+        while world.step < target {
+            stepper.step(&mut world);
+            extremes.absorb(&stepper.stats);
+        }
+        observer.progress(world.step, total);
+        if world.step == next_sample {
+            let (sample, orders) = take_sample(&world, &stepper.stats, &mut analysis);
+            observer.sample(&sample)?;
+            samples += 1;
+            let cycle = (sample_index / config.protocol.samples_per_cycle) as usize;
+            if cycle as u64 >= first_averaged_cycle {
+                let per = config.protocol.samples_per_cycle as f64;
+                block_hex[cycle - first_averaged_cycle as usize] += sample.f_hex / per;
+                block_sq[cycle - first_averaged_cycle as usize] += sample.f_sq / per;
+            }
+            sample_index += 1;
+            if let Some(&&c) = next_snapshot.peek() {
+                if world.step == c * spc {
+                    observer.snapshot(c, &world, &orders)?;
+                    next_snapshot.next();
+                }
+            }
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let particle_steps = total as f64 * world.disks.len() as f64;
+    Ok(RunSummary {
+        config: config.clone(),
+        initial_state: initial_state.to_owned(),
+        time_step: world.time_step,
+        contact_time: config.contact_time().unwrap_or(f64::NAN),
+        steps_per_cycle: spc,
+        steps: world.step,
+        cycles,
+        averaged_cycles,
+        samples,
+        f_hex: Estimate::from_blocks(&block_hex),
+        f_sq: Estimate::from_blocks(&block_sq),
+        extremes,
+        neighbor_rebuilds: stepper.verlet.rebuilds,
+        lost_history: stepper.lost_history,
+        wall_time_seconds: wall,
+        ns_per_particle_step: wall * 1e9 / particle_steps.max(1.0),
+        steps_per_second: total as f64 / wall.max(1e-12),
+        checksum: state_checksum(&world),
+    })
+}

@@ -1,0 +1,133 @@
+//! What persists between steps: the disks, their contact history, the clock.
+
+use crate::config::Config;
+use crate::history::PairHistories;
+use crate::Vec2;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Per-disk state, one array per field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Disks {
+    pub position: Vec<Vec2>,
+    pub velocity: Vec<Vec2>,
+    /// Angular velocity ω (z component).
+    pub spin: Vec<f64>,
+    /// Orientation angle; integrated for completeness, it enters no force.
+    pub angle: Vec<f64>,
+    /// Force and torque of the last force evaluation.
+    pub force: Vec<Vec2>,
+    pub torque: Vec<f64>,
+    pub diameter: Vec<f64>,
+    pub mass: Vec<f64>,
+    /// Shear displacement `ξ_w` of each disk's wall contact (0 when not touching).
+    pub wall_shear: Vec<f64>,
+}
+
+impl Disks {
+    /// Identical disks at rest at the given positions.
+    pub fn at_rest(positions: Vec<Vec2>, diameter: f64, mass: f64) -> Disks {
+        let n = positions.len();
+        Disks {
+            position: positions,
+            velocity: vec![Vec2::zeros(); n],
+            spin: vec![0.0; n],
+            angle: vec![0.0; n],
+            force: vec![Vec2::zeros(); n],
+            torque: vec![0.0; n],
+            diameter: vec![diameter; n],
+            mass: vec![mass; n],
+            wall_shear: vec![0.0; n],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Moment of inertia of a uniform disk, `I = m σ²/8`.
+    pub fn inertia(&self, i: usize) -> f64 {
+        self.mass[i] * self.diameter[i] * self.diameter[i] / 8.0
+    }
+
+    /// Translational kinetic energy `Σ m v²/2` (lab frame).
+    pub fn kinetic_energy(&self) -> f64 {
+        self.velocity
+            .iter()
+            .zip(&self.mass)
+            .map(|(v, m)| 0.5 * m * v.norm_squared())
+            .sum()
+    }
+
+    /// Rotational kinetic energy `Σ I ω²/2`.
+    pub fn rotational_energy(&self) -> f64 {
+        (0..self.len())
+            .map(|i| 0.5 * self.inertia(i) * self.spin[i] * self.spin[i])
+            .sum()
+    }
+}
+
+/// The circular container and its swirling drive. Its centre moves on a circle without
+/// rotating: `x_c = A sin(2πt/P)`, `y_c = A cos(2πt/P)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Container {
+    pub radius: f64,
+    pub amplitude: f64,
+    pub period: f64,
+}
+
+impl Container {
+    pub fn new(config: &Config) -> Container {
+        Container {
+            radius: config.system.container_radius,
+            amplitude: config.drive.amplitude,
+            period: config.drive.period,
+        }
+    }
+
+    /// Centre position at time `t` (sine and cosine from `libm`, for portable bits).
+    pub fn centre(&self, time: f64) -> Vec2 {
+        let (sin, cos) = libm::sincos(2.0 * PI * time / self.period);
+        Vec2::new(self.amplitude * sin, self.amplitude * cos)
+    }
+
+    /// Velocity of the wall and the bottom at time `t`, `dr_c/dt`.
+    pub fn velocity(&self, time: f64) -> Vec2 {
+        let omega = 2.0 * PI / self.period;
+        let (sin, cos) = libm::sincos(omega * time);
+        Vec2::new(self.amplitude * omega * cos, -self.amplitude * omega * sin)
+    }
+}
+
+/// Everything that must persist between steps. The stepper's neighbour grid and candidate
+/// lists are scratch and can be rebuilt from it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct World {
+    pub disks: Disks,
+    /// Per-pair history keyed by `(lo, hi)`, sorted.
+    pub pairs: PairHistories,
+    pub container: Container,
+    pub time_step: f64,
+    /// Steps taken; the time is `step · dt`, never accumulated.
+    pub step: u64,
+}
+
+impl World {
+    pub fn new(config: &Config, disks: Disks) -> World {
+        World {
+            disks,
+            pairs: PairHistories::default(),
+            container: Container::new(config),
+            time_step: config.time_step(),
+            step: 0,
+        }
+    }
+
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.time_step
+    }
+}

@@ -1,0 +1,30 @@
+//! Scenario builders shared by the tests.
+#![allow(dead_code)]
+
+use swirl::config::Config;
+use swirl::init::random_positions;
+use swirl::state::{Disks, World};
+use swirl::step::Stepper;
+use swirl::Vec2;
+
+/// A resting container (A = 0) without bottom drag, holding the given disks at rest.
+pub fn still_container(config: &mut Config, positions: Vec<Vec2>) -> (World, Stepper) {
+    config.drive.amplitude = 0.0;
+    config.bottom.damping = 0.0;
+    config.system.disks = positions.len();
+    let disks = Disks::at_rest(positions, 1.0, 1.0);
+    let mut world = World::new(config, disks);
+    let mut stepper = Stepper::new(config);
+    stepper.prepare(&mut world);
+    (world, stepper)
+}
+
+/// The default state point from its random start, ready to step.
+pub fn default_start(config: &Config) -> (World, Stepper) {
+    let positions = random_positions(config).expect("the default state point can be placed");
+    let disks = Disks::at_rest(positions, config.system.disk_diameter, config.system.disk_mass);
+    let mut world = World::new(config, disks);
+    let mut stepper = Stepper::new(config);
+    stepper.prepare(&mut world);
+    (world, stepper)
+}

@@ -1,0 +1,109 @@
+//! q6 values of MODEL.md and VALIDATION.md §6, and the classification rule.
+
+use approx::assert_relative_eq;
+use swirl::config::Order;
+use swirl::order::{classify, fractions, q6_of_bonds, OrderAnalysis, OrderClass};
+use swirl::Vec2;
+
+fn star(bonds: usize, first_angle_deg: f64) -> Vec<Vec2> {
+    (0..bonds)
+        .map(|k| {
+            let a = (first_angle_deg + 360.0 * k as f64 / bonds as f64).to_radians();
+            Vec2::new(libm::cos(a), libm::sin(a))
+        })
+        .collect()
+}
+
+fn at_degrees(angles: &[f64]) -> Vec<Vec2> {
+    angles
+        .iter()
+        .map(|a| Vec2::new(libm::cos(a.to_radians()), libm::sin(a.to_radians())))
+        .collect()
+}
+
+// Closed forms of VALIDATION.md §6; tolerance 1e-12 (rounding of the bond angles).
+const TOL: f64 = 1e-12;
+
+#[test]
+fn regular_stars_give_the_closed_form_q6() {
+    let hex = (562.0f64 / 1024.0).sqrt();
+    assert_relative_eq!(q6_of_bonds(&star(1, 17.0)), 1.0, max_relative = TOL);
+    assert_relative_eq!(q6_of_bonds(&star(2, 17.0)), 1.0, max_relative = TOL);
+    assert_relative_eq!(q6_of_bonds(&star(3, 17.0)), hex, max_relative = TOL);
+    assert_relative_eq!(q6_of_bonds(&star(4, 17.0)), (352.0f64 / 1024.0).sqrt(), max_relative = TOL);
+    assert_relative_eq!(q6_of_bonds(&star(5, 17.0)), 5.0 / 16.0, max_relative = TOL);
+    assert_relative_eq!(q6_of_bonds(&star(6, 17.0)), hex, max_relative = TOL);
+    assert_relative_eq!(q6_of_bonds(&star(7, 17.0)), 5.0 / 16.0, max_relative = TOL);
+    assert_relative_eq!(q6_of_bonds(&star(8, 17.0)), 5.0 / 16.0, max_relative = TOL);
+}
+
+#[test]
+fn degenerate_bond_sets_of_model_md() {
+    // Two bonds at 90°, at 60° and 120°.
+    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 90.0])), 0.5863, epsilon = 5e-5);
+    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 60.0])), 0.8134, epsilon = 5e-5);
+    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 120.0])), 0.8134, epsilon = 5e-5);
+    // Three, four, five adjacent hexagon sites.
+    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 60.0, 120.0])), 0.7408, epsilon = 5e-5);
+    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 60.0, 120.0, 180.0])), 0.7596, epsilon = 5e-5);
+    assert_relative_eq!(
+        q6_of_bonds(&at_degrees(&[0.0, 60.0, 120.0, 180.0, 240.0])),
+        0.7529,
+        epsilon = 5e-5
+    );
+}
+
+#[test]
+fn q6_is_invariant_under_rotation_and_bond_length() {
+    let bonds = at_degrees(&[3.0, 71.0, 130.0, 222.0]);
+    let rotated: Vec<Vec2> = bonds
+        .iter()
+        .map(|b| {
+            let (s, c) = libm::sincos(0.7);
+            Vec2::new(c * b.x - s * b.y, s * b.x + c * b.y) * 1.13
+        })
+        .collect();
+    assert_relative_eq!(q6_of_bonds(&bonds), q6_of_bonds(&rotated), max_relative = TOL);
+}
+
+#[test]
+fn lattice_interiors_are_classified_hexagonal_and_square() {
+    let rule = Order::default();
+    // Triangular lattice, spacing 1.0: the centre has six neighbours within 1.2.
+    let mut tri = Vec::new();
+    for a in -3i32..=3 {
+        for b in -3i32..=3 {
+            tri.push(Vec2::new(a as f64 + 0.5 * b as f64, b as f64 * 3f64.sqrt() / 2.0));
+        }
+    }
+    let orders = OrderAnalysis::default().analyze(&tri, &rule);
+    let centre = tri.iter().position(|p| p.norm() < 1e-9).unwrap();
+    assert_eq!(orders[centre].neighbors, 6);
+    assert_eq!(orders[centre].class, OrderClass::Hexagonal);
+    // Square lattice, spacing 1.0: diagonals at 1.414 lie outside the 1.2 cutoff.
+    let mut sq = Vec::new();
+    for a in -3i32..=3 {
+        for b in -3i32..=3 {
+            sq.push(Vec2::new(a as f64, b as f64));
+        }
+    }
+    let orders = OrderAnalysis::default().analyze(&sq, &rule);
+    let centre = sq.iter().position(|p| p.norm() < 1e-9).unwrap();
+    assert_eq!(orders[centre].neighbors, 4);
+    assert_eq!(orders[centre].class, OrderClass::Square);
+    // Corner disks have two neighbours: disordered by the minimum neighbour count.
+    let corner = sq.iter().position(|p| p.x == 3.0 && p.y == 3.0).unwrap();
+    assert_eq!(orders[corner].class, OrderClass::Disordered);
+    let f = fractions(&orders);
+    assert!(f.square > 0.0 && f.hexagonal == 0.0);
+}
+
+#[test]
+fn classification_windows_and_minimum_neighbour_count() {
+    let rule = Order::default();
+    assert_eq!(classify(0.7408 + 0.029, 6, &rule), OrderClass::Hexagonal);
+    assert_eq!(classify(0.7408 + 0.031, 6, &rule), OrderClass::Disordered);
+    assert_eq!(classify(0.5863 - 0.029, 4, &rule), OrderClass::Square);
+    assert_eq!(classify(0.7408, 2, &rule), OrderClass::Disordered);
+    assert_eq!(classify(0.3125, 8, &rule), OrderClass::Disordered);
+}
