@@ -335,15 +335,22 @@ impl Config {
         let mut tree = toml::Value::try_from(self).expect("a Config always converts to TOML");
         for item in overrides {
             let (key, raw) = item.split_once('=').ok_or_else(|| {
-                ConfigError(format!("--set {item}: expected key=value, e.g. --set A=9.5"))
+                ConfigError(format!(
+                    "--set {item}: expected key=value, e.g. --set A=9.5"
+                ))
             })?;
             let key = key.trim();
             let path = resolve_key(key)?;
             let value = parse_value(raw.trim());
-            set_path(&mut tree, &path, value).map_err(|e| ConfigError(format!("--set {item}: {e}")))?;
+            set_path(&mut tree, &path, value)
+                .map_err(|e| ConfigError(format!("--set {item}: {e}")))?;
             // Check the type now, so that the message names the key that is wrong.
             if let Err(e) = tree.clone().try_into::<Config>() {
-                return Err(ConfigError(format!("--set {item}: `{}`: {}", path.join("."), e.message())));
+                return Err(ConfigError(format!(
+                    "--set {item}: `{}`: {}",
+                    path.join("."),
+                    e.message()
+                )));
             }
         }
         let config: Config = tree
@@ -370,7 +377,8 @@ impl Config {
         match self.numerics.time_step {
             Some(dt) => dt,
             None => {
-                let target = self.contact_time().unwrap_or(f64::NAN) / self.numerics.steps_per_contact;
+                let target =
+                    self.contact_time().unwrap_or(f64::NAN) / self.numerics.steps_per_contact;
                 self.drive.period / (self.drive.period / target).ceil()
             }
         }
@@ -394,14 +402,18 @@ impl Config {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(ConfigError(format!("{key}: must be a finite number > 0, got {v}")))
+                Err(ConfigError(format!(
+                    "{key}: must be a finite number > 0, got {v}"
+                )))
             }
         };
         let non_negative = |key: &str, v: f64| -> Result<(), ConfigError> {
             if v.is_finite() && v >= 0.0 {
                 Ok(())
             } else {
-                Err(ConfigError(format!("{key}: must be a finite number >= 0, got {v}")))
+                Err(ConfigError(format!(
+                    "{key}: must be a finite number >= 0, got {v}"
+                )))
             }
         };
         let s = &self.system;
@@ -424,15 +436,24 @@ impl Config {
         positive("drive.period", self.drive.period)?;
         for (name, c) in [("particle", &self.particle), ("wall", &self.wall)] {
             positive(&format!("{name}.normal_stiffness"), c.normal_stiffness)?;
-            positive(&format!("{name}.tangential_stiffness_ratio"), c.tangential_stiffness_ratio)?;
+            positive(
+                &format!("{name}.tangential_stiffness_ratio"),
+                c.tangential_stiffness_ratio,
+            )?;
             non_negative(&format!("{name}.friction"), c.friction)?;
             non_negative(&format!("{name}.normal_damping"), c.normal_damping)?;
             non_negative(&format!("{name}.tangential_damping"), c.tangential_damping)?;
         }
         non_negative("bottom.damping", self.bottom.damping)?;
         non_negative("capillary.strength", self.capillary.strength)?;
-        non_negative("capillary.rupture_distance", self.capillary.rupture_distance)?;
-        positive("numerics.steps_per_contact", self.numerics.steps_per_contact)?;
+        non_negative(
+            "capillary.rupture_distance",
+            self.capillary.rupture_distance,
+        )?;
+        positive(
+            "numerics.steps_per_contact",
+            self.numerics.steps_per_contact,
+        )?;
         non_negative("numerics.skin", self.numerics.skin)?;
         let t_c = match self.contact_time() {
             Some(t) => t,
@@ -448,7 +469,10 @@ impl Config {
             if dt > t_c / 10.0 {
                 return err(
                     "numerics.time_step",
-                    &format!("{dt} is above t_c/10 = {:.4e}: contacts would not be resolved", t_c / 10.0),
+                    &format!(
+                        "{dt} is above t_c/10 = {:.4e}: contacts would not be resolved",
+                        t_c / 10.0
+                    ),
                 );
             }
         } else if self.numerics.steps_per_contact < 10.0 {
@@ -464,10 +488,16 @@ impl Config {
             return err("protocol.average_fraction", "must lie in (0, 1]");
         }
         if self.protocol.samples_per_cycle == 0 {
-            return err("protocol.samples_per_cycle", "need at least one sample per cycle");
+            return err(
+                "protocol.samples_per_cycle",
+                "need at least one sample per cycle",
+            );
         }
         if self.protocol.samples_per_cycle > self.steps_per_cycle() {
-            return err("protocol.samples_per_cycle", "more samples than steps in a cycle");
+            return err(
+                "protocol.samples_per_cycle",
+                "more samples than steps in a cycle",
+            );
         }
         positive("order.cutoff", self.order.cutoff)?;
         non_negative("order.window", self.order.window)?;
@@ -507,7 +537,11 @@ pub fn all_keys() -> Vec<String> {
     fn walk(prefix: &str, value: &toml::Value, out: &mut Vec<String>) {
         if let toml::Value::Table(table) = value {
             for (k, v) in table {
-                let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                let path = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
                 walk(&path, v, out);
             }
         } else {

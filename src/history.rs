@@ -84,11 +84,18 @@ mod tests {
     #[test]
     fn rebuild_keeps_history_of_pairs_in_both_lists_and_counts_lost_ones() {
         let mut h = PairHistories {
-            entries: vec![with_shear(0, 1, 1.0), with_shear(0, 2, 0.0), with_shear(1, 3, 2.0)],
+            entries: vec![
+                with_shear(0, 1, 1.0),
+                with_shear(0, 2, 0.0),
+                with_shear(1, 3, 2.0),
+            ],
         };
         let mut scratch = Vec::new();
         let dropped = h.rebuild(&[(0, 1), (0, 3), (2, 3)], &mut scratch);
-        assert_eq!(dropped, 1, "(1,3) carried history and is not in the new list");
+        assert_eq!(
+            dropped, 1,
+            "(1,3) carried history and is not in the new list"
+        );
         assert_eq!(h.entries[0].history.shear_displacement, 1.0);
         assert!(h.entries[1].history.is_empty());
         assert_eq!(h.entries.len(), 3);

@@ -29,7 +29,10 @@ pub fn random_positions(config: &Config) -> Result<Vec<Vec2>, String> {
             if p.norm_squared() > inner * inner {
                 continue;
             }
-            if placed.iter().all(|q| (p - q).norm_squared() >= sigma * sigma) {
+            if placed
+                .iter()
+                .all(|q| (p - q).norm_squared() >= sigma * sigma)
+            {
                 found = Some(p);
                 break;
             }
@@ -48,4 +51,28 @@ pub fn random_positions(config: &Config) -> Result<Vec<Vec2>, String> {
         }
     }
     Ok(placed.into_iter().map(|p| p + centre).collect())
+}
+
+/// Check that disks read from a snapshot lie inside the container at `t = 0` (centre
+/// `(0, A)`), where every run starts; names the first disk that does not. (The reader
+/// already rejects non-finite coordinates.)
+pub fn check_inside_container(config: &Config, positions: &[Vec2]) -> Result<(), String> {
+    let centre = Container::new(config).centre(0.0);
+    let radius = config.system.container_radius;
+    for (i, p) in positions.iter().enumerate() {
+        let rho = (p - centre).norm();
+        if rho >= radius {
+            return Err(format!(
+                "disk {} at ({:.4}, {:.4}) lies {:.4} from the container centre (0, A) = ({:.4}, {:.4}) \
+                 at t = 0, outside the container of radius {radius}",
+                i + 1,
+                p.x,
+                p.y,
+                rho,
+                centre.x,
+                centre.y
+            ));
+        }
+    }
+    Ok(())
 }

@@ -24,7 +24,8 @@ impl CellGrid {
             min = min.inf(p);
             max = max.sup(p);
         }
-        if n < 2 || !(min.x <= max.x) {
+        // No finite position at all leaves min > max.
+        if n < 2 || min.x > max.x {
             return;
         }
         // At most about 2N cells; a cell is never smaller than the cutoff.
@@ -72,7 +73,9 @@ impl CellGrid {
         }
 
         let cutoff_sq = cutoff * cutoff;
-        let members = |c: usize| &self.cell_disks[self.cell_start[c] as usize..self.cell_start[c + 1] as usize];
+        let members = |c: usize| {
+            &self.cell_disks[self.cell_start[c] as usize..self.cell_start[c + 1] as usize]
+        };
         for cy in 0..ny {
             for cx in 0..nx {
                 let here = members(cy * nx + cx);
@@ -152,10 +155,10 @@ impl VerletList {
             return true;
         }
         let limit_sq = 0.25 * self.skin * self.skin;
-        positions
-            .iter()
-            .zip(&self.reference)
-            .any(|(p, r)| !((p - r).norm_squared() <= limit_sq))
+        positions.iter().zip(&self.reference).any(|(p, r)| {
+            let moved_sq = (p - r).norm_squared();
+            moved_sq > limit_sq || moved_sq.is_nan()
+        })
     }
 
     /// Record the positions the list was built from.

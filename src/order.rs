@@ -106,7 +106,8 @@ impl OrderAnalysis {
     /// lie closer than `rule.cutoff`.
     pub fn analyze(&mut self, positions: &[Vec2], rule: &Order) -> Vec<DiskOrder> {
         let n = positions.len();
-        self.grid.pairs_within(positions, rule.cutoff, &mut self.pairs);
+        self.grid
+            .pairs_within(positions, rule.cutoff, &mut self.pairs);
         self.sums.clear();
         self.sums.resize(n, [Complex::new(0.0, 0.0); 3]);
         self.counts.clear();
@@ -115,9 +116,9 @@ impl OrderAnalysis {
             let (i, j) = (i as usize, j as usize);
             // Even powers are the same for the bond i→j and j→i.
             let powers = even_powers(positions[j] - positions[i]);
-            for k in 0..3 {
-                self.sums[i][k] += powers[k];
-                self.sums[j][k] += powers[k];
+            for (k, power) in powers.into_iter().enumerate() {
+                self.sums[i][k] += power;
+                self.sums[j][k] += power;
             }
             self.counts[i] += 1;
             self.counts[j] += 1;

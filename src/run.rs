@@ -111,7 +111,12 @@ pub trait Observer {
         Ok(())
     }
     /// A snapshot at a whole cycle, with the order of every disk.
-    fn snapshot(&mut self, _cycle: u64, _world: &World, _orders: &[DiskOrder]) -> std::io::Result<()> {
+    fn snapshot(
+        &mut self,
+        _cycle: u64,
+        _world: &World,
+        _orders: &[DiskOrder],
+    ) -> std::io::Result<()> {
         Ok(())
     }
     fn progress(&mut self, _step: u64, _total: u64) {}
@@ -140,7 +145,8 @@ pub fn run_state_point(
     let spc = config.steps_per_cycle();
     let cycles = config.protocol.cycles;
     let total = cycles * spc;
-    let averaged_cycles = ((config.protocol.average_fraction * cycles as f64).round() as u64).clamp(1, cycles);
+    let averaged_cycles =
+        ((config.protocol.average_fraction * cycles as f64).round() as u64).clamp(1, cycles);
     let first_averaged_cycle = cycles - averaged_cycles;
     let mut snapshot_cycles: Vec<u64> = config
         .output

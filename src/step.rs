@@ -186,7 +186,12 @@ impl Stepper {
             if advance {
                 d.wall_shear[i] = shear;
             }
-            d.force[i] += bottom_drag(self.bottom_damping, d.mass[i], d.velocity[i], container_velocity);
+            d.force[i] += bottom_drag(
+                self.bottom_damping,
+                d.mass[i],
+                d.velocity[i],
+                container_velocity,
+            );
         }
         self.stats = stats;
     }

@@ -50,7 +50,11 @@ fn linear_normal_law_has_no_square_root_factor() {
         },
     );
     assert_eq!(law.contact_factor(1e-3, 1.0), 1.0);
-    assert_relative_eq!(normal_force(&law, 1.0, 1e-3, -2.0, 0.5), 1e3 + 60.0, max_relative = 1e-15);
+    assert_relative_eq!(
+        normal_force(&law, 1.0, 1e-3, -2.0, 0.5),
+        1e3 + 60.0,
+        max_relative = 1e-15
+    );
 }
 
 #[test]
@@ -60,7 +64,10 @@ fn normal_damping_repels_on_approach_and_can_attract_on_separation_unless_clampe
     let delta = 1e-6;
     let factor = free.contact_factor(delta, 1.0);
     // Approaching (u_n < 0): damping adds repulsion.
-    assert!(normal_force(&free, factor, delta, -1.0, 1.0) > normal_force(&free, factor, delta, 0.0, 1.0));
+    assert!(
+        normal_force(&free, factor, delta, -1.0, 1.0)
+            > normal_force(&free, factor, delta, 0.0, 1.0)
+    );
     // Separating fast at tiny overlap: k δ = 1 < γ m u_n = 60, the raw force is attractive.
     assert!(normal_force(&free, factor, delta, 1.0, 1.0) < 0.0);
     assert_eq!(normal_force(&clamped, factor, delta, 1.0, 1.0), 0.0);
@@ -72,7 +79,11 @@ fn tangential_spring_sticks_below_the_coulomb_limit() {
     let out = tangential_force(&law, 0.01, 0.0, 1e-3, 0.5, 10.0, DT);
     assert!(!out.sliding);
     assert_relative_eq!(out.shear_displacement, 1e-3 * DT, max_relative = 1e-15);
-    assert_relative_eq!(out.force, -0.01 * law.tangential_stiffness * 1e-3 * DT, max_relative = 1e-15);
+    assert_relative_eq!(
+        out.force,
+        -0.01 * law.tangential_stiffness * 1e-3 * DT,
+        max_relative = 1e-15
+    );
 }
 
 #[test]
@@ -82,7 +93,10 @@ fn tangential_force_is_truncated_at_mu_times_the_whole_normal_force() {
     let out = tangential_force(&law, 0.01, 1.0, 0.5, 1.0, f_n, DT);
     assert!(out.sliding);
     assert_relative_eq!(out.force.abs(), law.friction * 2.0, max_relative = 1e-15);
-    assert!(out.force < 0.0, "a positive shear displacement pulls back along −t");
+    assert!(
+        out.force < 0.0,
+        "a positive shear displacement pulls back along −t"
+    );
 }
 
 #[test]
@@ -99,8 +113,15 @@ fn friction_torque_opposes_the_spin_of_a_disk_rubbing_a_resting_one() {
     };
     let out = pair_interaction(&laws, &pair, PairHistory::default(), DT);
     assert!(out.in_contact);
-    assert!(out.torque_i < 0.0, "torque {} must brake ω_i = 2", out.torque_i);
-    assert_eq!(out.torque_i, out.torque_j, "equal disks get the same torque, same sign");
+    assert!(
+        out.torque_i < 0.0,
+        "torque {} must brake ω_i = 2",
+        out.torque_i
+    );
+    assert_eq!(
+        out.torque_i, out.torque_j,
+        "equal disks get the same torque, same sign"
+    );
     assert!(out.force_on_i.x > 0.0, "overlapping disks repel");
 }
 
@@ -169,7 +190,11 @@ fn live_bridge_pulls_a_separated_pair_together_along_the_line_of_centres() {
     assert_eq!(out.force_on_i.x, 0.0);
     assert!(out.history.bridge);
     let fresh = pair_interaction(&laws, &pair, PairHistory::default(), DT);
-    assert_eq!(fresh.force_on_i.norm(), 0.0, "no bridge before the first contact");
+    assert_eq!(
+        fresh.force_on_i.norm(),
+        0.0,
+        "no bridge before the first contact"
+    );
 }
 
 #[test]

@@ -18,7 +18,11 @@ fn container_starts_at_zero_a_and_moves_with_the_derivative_of_its_position() {
         let fd = (c.centre(t + h) - c.centre(t - h)) / (2.0 * h);
         assert!((fd - c.velocity(t)).norm() < 1e-9, "t = {t}");
     }
-    assert_relative_eq!(c.velocity(5.0).norm(), 2.0 * std::f64::consts::PI * 7.0 / 120.0, max_relative = 1e-14);
+    assert_relative_eq!(
+        c.velocity(5.0).norm(),
+        2.0 * std::f64::consts::PI * 7.0 / 120.0,
+        max_relative = 1e-14
+    );
 }
 
 #[test]
@@ -46,7 +50,8 @@ fn an_unplaceable_configuration_fails_with_a_message() {
 #[test]
 fn disks_at_rest_in_a_resting_container_stay_exactly_at_rest() {
     let mut config = Config::default();
-    let (mut world, mut stepper) = common::still_container(&mut config, vec![Vec2::new(0.0, 0.0), Vec2::new(2.0, 0.0)]);
+    let (mut world, mut stepper) =
+        common::still_container(&mut config, vec![Vec2::new(0.0, 0.0), Vec2::new(2.0, 0.0)]);
     let start = world.disks.position.clone();
     for _ in 0..1000 {
         stepper.step(&mut world);

@@ -39,20 +39,34 @@ proptest! {
 /// Every pair in contact, or within bridge range, must be in the candidate list at every step.
 fn assert_list_covers_interactions(config: &Config, steps: u64) {
     let (mut world, mut stepper) = common::default_start(config);
-    let reach = if config.capillary.wet { config.capillary.rupture_distance } else { 0.0 };
+    let reach = if config.capillary.wet {
+        config.capillary.rupture_distance
+    } else {
+        0.0
+    };
     let mut checked_contacts = 0;
     for _ in 0..steps {
         stepper.step(&mut world);
         let needed = pairs_within_brute_force(&world.disks.position, 1.0 + reach);
         let listed: Vec<(u32, u32)> = world.pairs.entries.iter().map(|e| (e.lo, e.hi)).collect();
         for pair in &needed {
-            assert!(listed.binary_search(pair).is_ok(), "step {}: pair {pair:?} missing", world.step);
+            assert!(
+                listed.binary_search(pair).is_ok(),
+                "step {}: pair {pair:?} missing",
+                world.step
+            );
         }
         checked_contacts += needed.len();
     }
     assert_eq!(stepper.lost_history, 0);
-    assert!(checked_contacts > 0, "the scenario must produce contacts to check");
-    assert!(stepper.verlet.rebuilds > 1, "the scenario must exercise rebuilds");
+    assert!(
+        checked_contacts > 0,
+        "the scenario must produce contacts to check"
+    );
+    assert!(
+        stepper.verlet.rebuilds > 1,
+        "the scenario must exercise rebuilds"
+    );
 }
 
 #[test]

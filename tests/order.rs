@@ -30,7 +30,11 @@ fn regular_stars_give_the_closed_form_q6() {
     assert_relative_eq!(q6_of_bonds(&star(1, 17.0)), 1.0, max_relative = TOL);
     assert_relative_eq!(q6_of_bonds(&star(2, 17.0)), 1.0, max_relative = TOL);
     assert_relative_eq!(q6_of_bonds(&star(3, 17.0)), hex, max_relative = TOL);
-    assert_relative_eq!(q6_of_bonds(&star(4, 17.0)), (352.0f64 / 1024.0).sqrt(), max_relative = TOL);
+    assert_relative_eq!(
+        q6_of_bonds(&star(4, 17.0)),
+        (352.0f64 / 1024.0).sqrt(),
+        max_relative = TOL
+    );
     assert_relative_eq!(q6_of_bonds(&star(5, 17.0)), 5.0 / 16.0, max_relative = TOL);
     assert_relative_eq!(q6_of_bonds(&star(6, 17.0)), hex, max_relative = TOL);
     assert_relative_eq!(q6_of_bonds(&star(7, 17.0)), 5.0 / 16.0, max_relative = TOL);
@@ -40,12 +44,32 @@ fn regular_stars_give_the_closed_form_q6() {
 #[test]
 fn degenerate_bond_sets_of_model_md() {
     // Two bonds at 90°, at 60° and 120°.
-    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 90.0])), 0.5863, epsilon = 5e-5);
-    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 60.0])), 0.8134, epsilon = 5e-5);
-    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 120.0])), 0.8134, epsilon = 5e-5);
+    assert_relative_eq!(
+        q6_of_bonds(&at_degrees(&[0.0, 90.0])),
+        0.5863,
+        epsilon = 5e-5
+    );
+    assert_relative_eq!(
+        q6_of_bonds(&at_degrees(&[0.0, 60.0])),
+        0.8134,
+        epsilon = 5e-5
+    );
+    assert_relative_eq!(
+        q6_of_bonds(&at_degrees(&[0.0, 120.0])),
+        0.8134,
+        epsilon = 5e-5
+    );
     // Three, four, five adjacent hexagon sites.
-    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 60.0, 120.0])), 0.7408, epsilon = 5e-5);
-    assert_relative_eq!(q6_of_bonds(&at_degrees(&[0.0, 60.0, 120.0, 180.0])), 0.7596, epsilon = 5e-5);
+    assert_relative_eq!(
+        q6_of_bonds(&at_degrees(&[0.0, 60.0, 120.0])),
+        0.7408,
+        epsilon = 5e-5
+    );
+    assert_relative_eq!(
+        q6_of_bonds(&at_degrees(&[0.0, 60.0, 120.0, 180.0])),
+        0.7596,
+        epsilon = 5e-5
+    );
     assert_relative_eq!(
         q6_of_bonds(&at_degrees(&[0.0, 60.0, 120.0, 180.0, 240.0])),
         0.7529,
@@ -63,7 +87,11 @@ fn q6_is_invariant_under_rotation_and_bond_length() {
             Vec2::new(c * b.x - s * b.y, s * b.x + c * b.y) * 1.13
         })
         .collect();
-    assert_relative_eq!(q6_of_bonds(&bonds), q6_of_bonds(&rotated), max_relative = TOL);
+    assert_relative_eq!(
+        q6_of_bonds(&bonds),
+        q6_of_bonds(&rotated),
+        max_relative = TOL
+    );
 }
 
 #[test]
@@ -73,7 +101,10 @@ fn lattice_interiors_are_classified_hexagonal_and_square() {
     let mut tri = Vec::new();
     for a in -3i32..=3 {
         for b in -3i32..=3 {
-            tri.push(Vec2::new(a as f64 + 0.5 * b as f64, b as f64 * 3f64.sqrt() / 2.0));
+            tri.push(Vec2::new(
+                a as f64 + 0.5 * b as f64,
+                b as f64 * 3f64.sqrt() / 2.0,
+            ));
         }
     }
     let orders = OrderAnalysis::default().analyze(&tri, &rule);

@@ -23,7 +23,10 @@ fn written_frames_read_back_positions_velocities_and_spins() {
         // Positions are written with 12 decimals, velocities with 13 significant digits.
         assert!((back.positions[i] - world.disks.position[i]).norm() < 1e-11);
         let v = back.velocities.as_ref().unwrap()[i];
-        assert!((v - world.disks.velocity[i]).norm() <= 1e-11 * world.disks.velocity[i].norm().max(1e-3));
+        assert!(
+            (v - world.disks.velocity[i]).norm()
+                <= 1e-11 * world.disks.velocity[i].norm().max(1e-3)
+        );
         let w = back.spins.as_ref().unwrap()[i];
         assert!((w - world.disks.spin[i]).abs() <= 1e-11 * world.disks.spin[i].abs().max(1e-3));
     }

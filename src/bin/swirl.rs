@@ -7,7 +7,7 @@ use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use swirl::config::Config;
-use swirl::init::random_positions;
+use swirl::init::{check_inside_container, random_positions};
 use swirl::io::{picture, xyz};
 use swirl::order::{DiskOrder, OrderAnalysis};
 use swirl::run::{run_state_point, Observer, Sample};
@@ -150,19 +150,29 @@ fn run(args: RunArgs) -> Result<(), String> {
     let config = effective_config(&args.config, &extra)?;
     let (disks, initial_state) = match snapshot {
         Some(s) => {
-            let mut disks = Disks::at_rest(s.positions, config.system.disk_diameter, config.system.disk_mass);
+            let path = args.init.as_ref().expect("snapshot implies --init");
+            check_inside_container(&config, &s.positions)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            let mut disks = Disks::at_rest(
+                s.positions,
+                config.system.disk_diameter,
+                config.system.disk_mass,
+            );
             if let Some(v) = s.velocities {
                 disks.velocity = v;
             }
             if let Some(w) = s.spins {
                 disks.spin = w;
             }
-            let path = args.init.as_ref().expect("snapshot implies --init");
             (disks, format!("snapshot {}", path.display()))
         }
         None => {
             let positions = random_positions(&config).map_err(|e| format!("initial state: {e}"))?;
-            let disks = Disks::at_rest(positions, config.system.disk_diameter, config.system.disk_mass);
+            let disks = Disks::at_rest(
+                positions,
+                config.system.disk_diameter,
+                config.system.disk_mass,
+            );
             (disks, format!("random (seed {})", config.seed))
         }
     };
@@ -186,9 +196,11 @@ fn run(args: RunArgs) -> Result<(), String> {
     let summary = run_state_point(&config, disks, &initial_state, &mut sink)
         .map_err(|e| format!("{}: {e}", args.out.display()))?;
     bar.finish_and_clear();
-    sink.finish().map_err(|e| format!("{}: {e}", args.out.display()))?;
+    sink.finish()
+        .map_err(|e| format!("{}: {e}", args.out.display()))?;
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
-    fs::write(args.out.join("summary.json"), json + "\n").map_err(|e| format!("{}: {e}", args.out.display()))?;
+    fs::write(args.out.join("summary.json"), json + "\n")
+        .map_err(|e| format!("{}: {e}", args.out.display()))?;
 
     let err = |e: Option<f64>| e.map_or("n/a".to_string(), |e| format!("{e:.3}"));
     println!(
@@ -205,7 +217,9 @@ fn run(args: RunArgs) -> Result<(), String> {
     );
     println!(
         "largest overlap {:.2e} σ (pairs), {:.2e} σ (wall); disks outside the container: {}",
-        summary.extremes.max_pair_overlap, summary.extremes.max_wall_overlap, summary.extremes.max_disks_outside
+        summary.extremes.max_pair_overlap,
+        summary.extremes.max_wall_overlap,
+        summary.extremes.max_disks_outside
     );
     println!("checksum {}", summary.checksum);
     println!("wrote {}", args.out.display());
@@ -269,7 +283,8 @@ impl Observer for FileSink {
     fn snapshot(&mut self, cycle: u64, world: &World, orders: &[DiskOrder]) -> std::io::Result<()> {
         let stem = self.dir.join(format!("snapshot-cycle-{cycle:04}"));
         fs::write(stem.with_extension("xyz"), xyz::write_frame(world, orders))?;
-        let png = picture::render_png(world, orders, self.image_size).map_err(std::io::Error::other)?;
+        let png =
+            picture::render_png(world, orders, self.image_size).map_err(std::io::Error::other)?;
         fs::write(stem.with_extension("png"), png)
     }
 
@@ -281,13 +296,17 @@ impl Observer for FileSink {
         self.bar.set_position(step);
         let cycle = step as f64 / self.steps_per_cycle as f64;
         let cycles = total / self.steps_per_cycle;
-        self.bar
-            .set_message(format!("{cycle:.2}/{cycles}, t = {:.1}", cycle * self.period));
+        self.bar.set_message(format!(
+            "{cycle:.2}/{cycles}, t = {:.1}",
+            cycle * self.period
+        ));
     }
 }
 
 fn analyze(args: AnalyzeArgs) -> Result<(), String> {
-    let config = Config::default().with_overrides(&args.set).map_err(|e| e.to_string())?;
+    let config = Config::default()
+        .with_overrides(&args.set)
+        .map_err(|e| e.to_string())?;
     let snapshot = read_snapshot(&args.file)?;
     let orders = OrderAnalysis::default().analyze(&snapshot.positions, &config.order);
     let stdout = std::io::stdout();
@@ -298,13 +317,23 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
             .enumerate()
             .map(|(i, o)| serde_json::json!({"id": i + 1, "q6": o.q6, "neighbors": o.neighbors, "class": o.class.name()}))
             .collect();
-        writeln!(out, "{}", serde_json::to_string_pretty(&rows).expect("rows serialise"))
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&rows).expect("rows serialise")
+        )
     } else {
         writeln!(out, "id,q6,neighbors,class").and_then(|_| {
-            orders
-                .iter()
-                .enumerate()
-                .try_for_each(|(i, o)| writeln!(out, "{},{:.8},{},{}", i + 1, o.q6, o.neighbors, o.class.name()))
+            orders.iter().enumerate().try_for_each(|(i, o)| {
+                writeln!(
+                    out,
+                    "{},{:.8},{},{}",
+                    i + 1,
+                    o.q6,
+                    o.neighbors,
+                    o.class.name()
+                )
+            })
         })
     };
     result.map_err(|e| format!("writing the analysis: {e}"))

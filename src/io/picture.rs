@@ -14,7 +14,10 @@ pub fn render_png(world: &World, orders: &[DiskOrder], size: u32) -> Result<Vec<
     let half = size as f32 / 2.0;
     let scale = (half * 0.96) / radius as f32;
     let to_pixel = |x: f64, y: f64| -> (f32, f32) {
-        (half + (x - centre.x) as f32 * scale, half - (y - centre.y) as f32 * scale)
+        (
+            half + (x - centre.x) as f32 * scale,
+            half - (y - centre.y) as f32 * scale,
+        )
     };
 
     let mut paint = Paint {
@@ -22,8 +25,8 @@ pub fn render_png(world: &World, orders: &[DiskOrder], size: u32) -> Result<Vec<
         ..Paint::default()
     };
     let d = &world.disks;
-    for i in 0..d.len() {
-        let (r, g, b) = match orders[i].class {
+    for (i, order) in orders.iter().enumerate().take(d.len()) {
+        let (r, g, b) = match order.class {
             OrderClass::Hexagonal => (0, 160, 60),
             OrderClass::Square => (210, 30, 30),
             OrderClass::Disordered => (20, 20, 20),
@@ -32,7 +35,13 @@ pub fn render_png(world: &World, orders: &[DiskOrder], size: u32) -> Result<Vec<
         let (px, py) = to_pixel(d.position[i].x, d.position[i].y);
         let disk_radius = 0.5 * d.diameter[i] as f32 * scale * 0.95;
         if let Some(path) = PathBuilder::from_circle(px, py, disk_radius) {
-            pixmap.fill_path(&path, &paint, FillRule::Winding, Transform::identity(), None);
+            pixmap.fill_path(
+                &path,
+                &paint,
+                FillRule::Winding,
+                Transform::identity(),
+                None,
+            );
         }
     }
     paint.set_color_rgba8(90, 90, 90, 255);
@@ -43,5 +52,7 @@ pub fn render_png(world: &World, orders: &[DiskOrder], size: u32) -> Result<Vec<
     if let Some(path) = PathBuilder::from_circle(half, half, radius as f32 * scale) {
         pixmap.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
     }
-    pixmap.encode_png().map_err(|e| format!("cannot encode PNG: {e}"))
+    pixmap
+        .encode_png()
+        .map_err(|e| format!("cannot encode PNG: {e}"))
 }

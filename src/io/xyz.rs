@@ -48,8 +48,7 @@ pub fn write_frame(world: &World, orders: &[DiskOrder]) -> String {
         c.y,
         world.container.radius
     );
-    for i in 0..d.len() {
-        let o = orders[i];
+    for (i, o) in orders.iter().enumerate().take(d.len()) {
         let _ = writeln!(
             s,
             "X {} {:.12} {:.12} 0 {:.12e} {:.12e} {:.12e} {:.8} {} {}",
@@ -83,14 +82,18 @@ pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
     let mut lines = text.lines();
     let err = |line: usize, message: String| XyzError { line, message };
     let first = lines.next().ok_or_else(|| err(1, "empty file".into()))?;
-    let n: usize = first
-        .trim()
-        .parse()
-        .map_err(|_| err(1, format!("expected the number of disks, found `{}`", first.trim())))?;
+    let n: usize = first.trim().parse().map_err(|_| {
+        err(
+            1,
+            format!("expected the number of disks, found `{}`", first.trim()),
+        )
+    })?;
     if n == 0 {
         return Err(err(1, "the frame holds no disks".into()));
     }
-    let comment = lines.next().ok_or_else(|| err(2, "missing comment line".into()))?;
+    let comment = lines
+        .next()
+        .ok_or_else(|| err(2, "missing comment line".into()))?;
     let properties = match comment_value(comment, "Properties") {
         Some(spec) => Some(parse_properties(&spec).map_err(|m| err(2, m))?),
         None => None,
@@ -99,7 +102,11 @@ pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
     let mut positions = Vec::with_capacity(n);
     let mut velocities = Vec::with_capacity(n);
     let mut spins = Vec::with_capacity(n);
-    let layout = properties.as_ref().map(|p| Layout::new(p)).transpose().map_err(|m| err(2, m))?;
+    let layout = properties
+        .as_ref()
+        .map(|p| Layout::new(p))
+        .transpose()
+        .map_err(|m| err(2, m))?;
     for k in 0..n {
         let line_no = k + 3;
         let line = lines
@@ -107,14 +114,22 @@ pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
             .ok_or_else(|| err(line_no, format!("file ends after {k} of {n} disks")))?;
         let tokens: Vec<&str> = line.split_whitespace().collect();
         let number = |idx: usize| -> Result<f64, XyzError> {
-            let tok = tokens.get(idx).ok_or_else(|| err(line_no, format!("missing column {}", idx + 1)))?;
-            let v: f64 = tok
-                .parse()
-                .map_err(|_| err(line_no, format!("column {}: `{tok}` is not a number", idx + 1)))?;
+            let tok = tokens
+                .get(idx)
+                .ok_or_else(|| err(line_no, format!("missing column {}", idx + 1)))?;
+            let v: f64 = tok.parse().map_err(|_| {
+                err(
+                    line_no,
+                    format!("column {}: `{tok}` is not a number", idx + 1),
+                )
+            })?;
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(err(line_no, format!("column {}: `{tok}` is not finite", idx + 1)))
+                Err(err(
+                    line_no,
+                    format!("column {}: `{tok}` is not finite", idx + 1),
+                ))
             }
         };
         match &layout {
@@ -122,7 +137,11 @@ pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
                 if tokens.len() != l.columns {
                     return Err(err(
                         line_no,
-                        format!("expected {} columns (Properties), found {}", l.columns, tokens.len()),
+                        format!(
+                            "expected {} columns (Properties), found {}",
+                            l.columns,
+                            tokens.len()
+                        ),
                     ));
                 }
                 positions.push(Vec2::new(number(l.pos)?, number(l.pos + 1)?));
@@ -172,8 +191,12 @@ impl Layout {
             let name = p.name.to_ascii_lowercase();
             let real = p.kind == 'R';
             match name.as_str() {
-                "pos" | "positions" | "position" if real && (2..=3).contains(&p.count) => pos = Some(col),
-                "velo" | "vel" | "velocity" | "velocities" if real && (2..=3).contains(&p.count) => {
+                "pos" | "positions" | "position" if real && (2..=3).contains(&p.count) => {
+                    pos = Some(col)
+                }
+                "velo" | "vel" | "velocity" | "velocities"
+                    if real && (2..=3).contains(&p.count) =>
+                {
                     velocity = Some(col)
                 }
                 // A three-component angular velocity keeps its z component.
@@ -195,21 +218,27 @@ impl Layout {
 
 fn parse_properties(spec: &str) -> Result<Vec<Property>, String> {
     let parts: Vec<&str> = spec.split(':').collect();
-    if parts.len() % 3 != 0 || parts.is_empty() {
-        return Err(format!("Properties `{spec}` is not a list of name:type:count"));
+    if !parts.len().is_multiple_of(3) || parts.is_empty() {
+        return Err(format!(
+            "Properties `{spec}` is not a list of name:type:count"
+        ));
     }
     parts
         .chunks(3)
         .map(|c| {
             let kind = match c[1] {
                 "S" | "R" | "I" | "L" => c[1].chars().next().expect("non-empty"),
-                other => return Err(format!("Properties: unknown column type `{other}` of `{}`", c[0])),
+                other => {
+                    return Err(format!(
+                        "Properties: unknown column type `{other}` of `{}`",
+                        c[0]
+                    ))
+                }
             };
-            let count: usize = c[2]
-                .parse()
-                .ok()
-                .filter(|&n| n >= 1)
-                .ok_or_else(|| format!("Properties: bad column count `{}` of `{}`", c[2], c[0]))?;
+            let count: usize =
+                c[2].parse().ok().filter(|&n| n >= 1).ok_or_else(|| {
+                    format!("Properties: bad column count `{}` of `{}`", c[2], c[0])
+                })?;
             Ok(Property {
                 name: c[0].to_owned(),
                 kind,
