@@ -14,6 +14,26 @@
 //! order (pairs by key, then wall and bottom disk by disk), the generator is ChaCha8, the
 //! drive's sine and cosine come from the pure-Rust `libm`, and no fused multiply-add is
 //! used. [`checksum::state_checksum`] hashes the state's bits to show it.
+//!
+//! ## Using the engine
+//! ```
+//! use swirl::config::Config;
+//! use swirl::init::random_positions;
+//! use swirl::state::{Disks, World};
+//! use swirl::step::Stepper;
+//!
+//! let config = Config::default(); // the paper's dry state point A = 7, P = 120
+//! let disks = Disks::at_rest(random_positions(&config).unwrap(), 1.0, 1.0);
+//! let mut world = World::new(&config, disks);
+//! let mut stepper = Stepper::new(&config);
+//! stepper.prepare(&mut world);
+//! for _ in 0..1000 {
+//!     stepper.step(&mut world);
+//! }
+//! assert_eq!(world.step, 1000);
+//! // The wall has started to push the disks: someone moves.
+//! assert!(world.disks.kinetic_energy() > 0.0);
+//! ```
 
 pub mod checksum;
 pub mod config;

@@ -186,7 +186,7 @@ fn run(args: RunArgs) -> Result<(), String> {
         let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
         bar.set_style(
             ProgressStyle::with_template(
-                "{bar:30} cycle {msg} | {per_sec} steps | elapsed {elapsed_precise} | ETA {eta_precise}",
+                "{bar:30} cycle {msg} | elapsed {elapsed_precise} | ETA {eta_precise}",
             )
             .expect("valid template"),
         );
@@ -297,8 +297,9 @@ impl Observer for FileSink {
         let cycle = step as f64 / self.steps_per_cycle as f64;
         let cycles = total / self.steps_per_cycle;
         self.bar.set_message(format!(
-            "{cycle:.2}/{cycles}, t = {:.1}",
-            cycle * self.period
+            "{cycle:.2}/{cycles}, t = {:.1} | {:.0} steps/s",
+            cycle * self.period,
+            self.bar.per_sec()
         ));
     }
 }
