@@ -1,0 +1,105 @@
+//! The `swirl` command as a user runs it: outputs written, errors reported without panics.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn swirl(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(args)
+        .output()
+        .expect("the swirl binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swirl-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn run_writes_summary_series_snapshots_and_config() {
+    let out = scratch("run");
+    let o = swirl(&[
+        "run",
+        "--set",
+        "P=10",
+        "--cycles",
+        "2",
+        "--set",
+        "output.snapshot_cycles=[1]",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in [
+        "summary.json",
+        "timeseries.csv",
+        "config.toml",
+        "snapshot-cycle-0001.xyz",
+        "snapshot-cycle-0001.png",
+        "snapshot-cycle-0002.xyz",
+        "snapshot-cycle-0002.png",
+    ] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["cycles"], 2);
+    assert_eq!(summary["checksum"].as_str().unwrap().len(), 64);
+    // 20 samples per cycle plus the initial one, plus the header.
+    let rows = std::fs::read_to_string(out.join("timeseries.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(rows, 1 + 1 + 2 * 20);
+    // The written configuration runs again, from the written snapshot.
+    let again = scratch("again");
+    let o = swirl(&[
+        "run",
+        "--config",
+        out.join("config.toml").to_str().unwrap(),
+        "--init",
+        out.join("snapshot-cycle-0002.xyz").to_str().unwrap(),
+        "--cycles",
+        "1",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let analyzed = swirl(&[
+        "analyze",
+        out.join("snapshot-cycle-0002.xyz").to_str().unwrap(),
+    ]);
+    assert!(analyzed.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&analyzed.stdout).lines().count(),
+        251
+    );
+    let _ = std::fs::remove_dir_all(out);
+    let _ = std::fs::remove_dir_all(again);
+}
+
+#[test]
+fn bad_input_is_a_clear_error_not_a_panic() {
+    for (args, expect) in [
+        (
+            vec!["run", "--set", "drive.perod=3"],
+            "did you mean `drive.period`",
+        ),
+        (vec!["run", "--set", "A=fast"], "drive.amplitude"),
+        (
+            vec!["run", "--init", "/no/such/file.xyz"],
+            "/no/such/file.xyz",
+        ),
+        (vec!["analyze", "/no/such/file.xyz"], "/no/such/file.xyz"),
+        (vec!["run", "--set", "N=600"], "could not place"),
+    ] {
+        let o = swirl(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(
+            err.contains(expect) && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}
