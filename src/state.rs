@@ -50,6 +50,7 @@ impl Disks {
     }
 
     /// Moment of inertia of a uniform disk, `I = m σ²/8`.
+    #[inline]
     pub fn inertia(&self, i: usize) -> f64 {
         self.mass[i] * self.diameter[i] * self.diameter[i] / 8.0
     }

@@ -204,8 +204,7 @@ fn half_kick(world: &mut World) {
     for i in 0..d.len() {
         let inv_mass = 1.0 / d.mass[i];
         d.velocity[i] += d.force[i] * (half_dt * inv_mass);
-        let inertia = d.mass[i] * d.diameter[i] * d.diameter[i] / 8.0;
-        d.spin[i] += d.torque[i] * (half_dt / inertia);
+        d.spin[i] += d.torque[i] * (half_dt / d.inertia(i));
     }
 }
 
