@@ -333,6 +333,7 @@ impl Config {
     /// `"linear"`, `[1, 5]`), and a bare word is taken as a string.
     pub fn with_overrides(&self, overrides: &[String]) -> Result<Config, ConfigError> {
         let mut tree = toml::Value::try_from(self).expect("a Config always converts to TOML");
+        let mut config = self.clone();
         for item in overrides {
             let (key, raw) = item.split_once('=').ok_or_else(|| {
                 ConfigError(format!(
@@ -344,18 +345,15 @@ impl Config {
             let value = parse_value(raw.trim());
             set_path(&mut tree, &path, value)
                 .map_err(|e| ConfigError(format!("--set {item}: {e}")))?;
-            // Check the type now, so that the message names the key that is wrong.
-            if let Err(e) = tree.clone().try_into::<Config>() {
-                return Err(ConfigError(format!(
+            // Read the tree back after each override, so that a type error names its key.
+            config = tree.clone().try_into().map_err(|e: toml::de::Error| {
+                ConfigError(format!(
                     "--set {item}: `{}`: {}",
                     path.join("."),
                     e.message()
-                )));
-            }
+                ))
+            })?;
         }
-        let config: Config = tree
-            .try_into()
-            .map_err(|e: toml::de::Error| ConfigError(format!("--set: {}", e.message())))?;
         config
             .validate()
             .map_err(|e| ConfigError(format!("--set: {e}")))?;

@@ -9,6 +9,7 @@ pub struct CellGrid {
     cell_start: Vec<u32>,
     cell_disks: Vec<u32>,
     disk_cell: Vec<u32>,
+    cell_fill: Vec<u32>,
 }
 
 impl CellGrid {
@@ -64,11 +65,12 @@ impl CellGrid {
         }
         self.cell_disks.clear();
         self.cell_disks.resize(self.cell_start[nx * ny] as usize, 0);
-        let mut fill = self.cell_start.clone();
+        self.cell_fill.clear();
+        self.cell_fill.extend_from_slice(&self.cell_start);
         for (i, &c) in self.disk_cell.iter().enumerate() {
             if c != u32::MAX {
-                self.cell_disks[fill[c as usize] as usize] = i as u32;
-                fill[c as usize] += 1;
+                self.cell_disks[self.cell_fill[c as usize] as usize] = i as u32;
+                self.cell_fill[c as usize] += 1;
             }
         }
 
