@@ -23,6 +23,7 @@ pub struct Config {
     /// Disk–wall contact parameters (Table I, "Wall").
     pub wall: ContactParams,
     pub bottom: Bottom,
+    pub external: External,
     pub capillary: Capillary,
     pub contact: ContactModel,
     pub numerics: Numerics,
@@ -84,6 +85,16 @@ impl ContactParams {
 pub struct Bottom {
     /// `γ_b`.
     pub damping: f64,
+}
+
+/// A uniform in-plane body force, `F = m g` on every disk. Not part of the paper's model
+/// (its default is zero); validation cases use it as gravity towards a flat wall, and the
+/// contact-dense benchmark to press a pile against the wall.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct External {
+    /// Acceleration `g = (g_x, g_y)`.
+    pub acceleration: [f64; 2],
 }
 
 /// Minimal capillary model of wet disks.
@@ -190,6 +201,7 @@ impl Default for Config {
                 tangential_damping: 30.0,
             },
             bottom: Bottom::default(),
+            external: External::default(),
             capillary: Capillary::default(),
             contact: ContactModel::default(),
             numerics: Numerics::default(),
@@ -223,6 +235,14 @@ impl Default for Drive {
 impl Default for Bottom {
     fn default() -> Self {
         Bottom { damping: 0.1 }
+    }
+}
+
+impl Default for External {
+    fn default() -> Self {
+        External {
+            acceleration: [0.0, 0.0],
+        }
     }
 }
 
@@ -443,6 +463,9 @@ impl Config {
             non_negative(&format!("{name}.tangential_damping"), c.tangential_damping)?;
         }
         non_negative("bottom.damping", self.bottom.damping)?;
+        if !self.external.acceleration.iter().all(|g| g.is_finite()) {
+            return err("external.acceleration", "must be two finite numbers");
+        }
         non_negative("capillary.strength", self.capillary.strength)?;
         non_negative(
             "capillary.rupture_distance",

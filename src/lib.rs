@@ -46,6 +46,7 @@ pub mod order;
 pub mod run;
 pub mod state;
 pub mod step;
+pub mod validation;
 
 /// A 2D vector of the plane of the disks.
 pub type Vec2 = nalgebra::Vector2<f64>;

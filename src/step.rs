@@ -48,6 +48,8 @@ pub struct Stepper {
     pub pair_laws: PairLaws,
     pub wall_law: SpringDashpot,
     pub bottom_damping: f64,
+    /// Uniform body acceleration `g` (zero in the paper's model).
+    pub body_acceleration: Vec2,
     pub verlet: VerletList,
     grid: CellGrid,
     candidates: Vec<(u32, u32)>,
@@ -72,6 +74,7 @@ impl Stepper {
             pair_laws,
             wall_law: SpringDashpot::new(&config.wall, &config.contact),
             bottom_damping: config.bottom.damping,
+            body_acceleration: Vec2::from(config.external.acceleration),
             verlet: VerletList::new(range, config.numerics.skin),
             grid: CellGrid::default(),
             candidates: Vec::new(),
@@ -119,6 +122,8 @@ impl Stepper {
         let laws = self.pair_laws;
         let reach = laws.reach();
         let advance = mode == HistoryMode::Advance;
+        let gravity = self.body_acceleration;
+        let has_gravity = gravity != Vec2::zeros();
         let d = &mut world.disks;
         let mut stats = ForceStats::default();
 
@@ -192,6 +197,9 @@ impl Stepper {
                 d.velocity[i],
                 container_velocity,
             );
+            if has_gravity {
+                d.force[i] += gravity * d.mass[i];
+            }
         }
         self.stats = stats;
     }

@@ -18,7 +18,7 @@ pub use bridge::{bridge_force, BridgeLaw, BridgeOutcome};
 pub use drag::bottom_drag;
 pub use normal::normal_force;
 pub use pair::{pair_interaction, PairHistory, PairKinematics, PairLaws, PairOutcome};
-pub use tangential::{tangential_force, TangentialOutcome};
+pub use tangential::{slip_interval, tangential_force, TangentialOutcome};
 pub use wall::{wall_contact, WallContact, WallKinematics};
 
 use crate::config::{ContactModel, ContactParams, NormalLaw};

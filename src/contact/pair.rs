@@ -1,6 +1,8 @@
 //! Disk–disk interaction: normal, tangential and capillary forces of one pair.
 
-use super::{bridge_force, normal_force, tangential_force, BridgeLaw, SpringDashpot};
+use super::{
+    bridge_force, normal_force, slip_interval, tangential_force, BridgeLaw, SpringDashpot,
+};
 use crate::Vec2;
 use serde::{Deserialize, Serialize};
 
@@ -119,7 +121,12 @@ pub fn pair_interaction(
         tangential_velocity,
         pair.effective_mass,
         f_n,
-        time_step,
+        slip_interval(
+            history.shear_displacement,
+            overlap,
+            normal_velocity,
+            time_step,
+        ),
     );
     PairOutcome {
         force_on_i: normal * (f_n - attraction) + tangent * t.force,

@@ -13,9 +13,29 @@ pub struct TangentialOutcome {
     pub sliding: bool,
 }
 
+/// How long the contact has slipped during the last step: `dt`, except on a contact's first
+/// step (no stored shear), where the touch happened partway through the step. The overlap
+/// then measures the time since the touch, `δ/|u_n|` (exact for the free flight before it),
+/// so the spring starts from the touch like the overlap does, `min(dt, δ/|u_n|)`.
+///
+/// Without this the first step loads the spring with a whole step of slip while the normal
+/// spring holds only the part after the touch: a first-order error in the tangential
+/// rebound of about 1e-3 in `e_t` at `dt = t_c/50` (validation case 05). A contact whose
+/// stored shear happens to be exactly zero mid-contact is unaffected unless
+/// `δ < |u_n| dt`, i.e. unless it is within one step of its surface.
+#[inline]
+pub fn slip_interval(shear_before: f64, overlap: f64, normal_velocity: f64, time_step: f64) -> f64 {
+    if shear_before == 0.0 && overlap < normal_velocity.abs() * time_step {
+        overlap / normal_velocity.abs()
+    } else {
+        time_step
+    }
+}
+
 /// Tangential force on i along `t` for one step of a contact's life.
 ///
-/// The shear displacement grows by the contact-point slip, `ξ ← ξ + u_t dt`; the trial force
+/// The shear displacement grows by the contact-point slip over the step's contact time
+/// (`slip_time`, see [`slip_interval`]), `ξ ← ξ + u_t Δt`; the trial force
 /// is `F_t = f (−k_t ξ − γ_t m_eff u_t)`. When `|F_t| > μ |F_n|` (the whole normal force,
 /// spring plus dashpot), the force is set to `μ |F_n| sign(F_t)` and `ξ` rescaled so that
 /// spring plus dashpot give exactly that force, `ξ = −(F_t/f + γ_t m_eff u_t)/k_t`. This
@@ -29,9 +49,9 @@ pub fn tangential_force(
     tangential_velocity: f64,
     effective_mass: f64,
     normal_force: f64,
-    time_step: f64,
+    slip_time: f64,
 ) -> TangentialOutcome {
-    let shear = shear_before + tangential_velocity * time_step;
+    let shear = shear_before + tangential_velocity * slip_time;
     let dashpot = law.tangential_damping * effective_mass * tangential_velocity;
     let trial = contact_factor * (-law.tangential_stiffness * shear - dashpot);
     let limit = law.friction * normal_force.abs();

@@ -1,6 +1,6 @@
 //! Disk–wall contact: the container's side wall as a contact partner of infinite mass.
 
-use super::{normal_force, tangential_force, SpringDashpot};
+use super::{normal_force, slip_interval, tangential_force, SpringDashpot};
 use crate::Vec2;
 
 /// A disk and the container it is in.
@@ -64,7 +64,7 @@ pub fn wall_contact(
         tangential_velocity,
         disk.mass,
         f_n,
-        time_step,
+        slip_interval(shear_before, overlap, normal_velocity, time_step),
     );
     Some(WallContact {
         force: normal * f_n + tangent * t.force,

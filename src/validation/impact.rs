@@ -1,0 +1,272 @@
+//! One impact run with the engine: two free disks head-on, or one disk against the wall,
+//! measured step by step. `swirl collide` and the impact cases of the validation suite
+//! call this code.
+
+use crate::config::{Config, NormalLaw};
+use crate::state::{Disks, World};
+use crate::step::Stepper;
+use crate::Vec2;
+
+/// Radius of the resting container used for impacts: so large that the wall is flat over a
+/// contact (the normal turns by `v_t t_c / R ≈ 1e-6` rad while a disk slides on it).
+pub const FLAT_WALL_RADIUS: f64 = 1e4;
+
+/// What the moving disk hits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    /// An identical free disk coming the other way (`m_eff = m/2`).
+    Disk,
+    /// The container's wall, resting (`m_eff = m`).
+    Wall,
+}
+
+/// The initial state of one impact.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImpactSetup {
+    /// Laws and parameters; the drive and the bottom drag are switched off.
+    pub config: Config,
+    pub target: Target,
+    /// Normal approach speed (relative speed for a pair).
+    pub speed: f64,
+    /// Incidence angle from the normal, in degrees: the tangential velocity is
+    /// `speed · tan(angle)`, so the normal speed stays `speed`.
+    pub angle_deg: f64,
+    /// Initial spin of the moving disk (for a pair, the first disk; the second has none).
+    pub spin: f64,
+    /// Where in a step the contact begins, in [0, 1): the initial gap is
+    /// `speed · dt · (2 + phase)`.
+    pub phase: f64,
+}
+
+impl ImpactSetup {
+    pub fn new(config: &Config, target: Target, speed: f64) -> ImpactSetup {
+        ImpactSetup {
+            config: config.clone(),
+            target,
+            speed,
+            angle_deg: 0.0,
+            spin: 0.0,
+            phase: 0.5,
+        }
+    }
+
+    /// The effective mass of the contact.
+    pub fn effective_mass(&self) -> f64 {
+        let m = self.config.system.disk_mass;
+        match self.target {
+            Target::Disk => m / 2.0,
+            Target::Wall => m,
+        }
+    }
+
+    /// The normal law of the contact, as the reference solvers see it.
+    pub fn normal_contact(&self) -> super::reference::NormalContact {
+        let params = match self.target {
+            Target::Disk => &self.config.particle,
+            Target::Wall => &self.config.wall,
+        };
+        super::reference::NormalContact {
+            law: self.config.contact.normal_law,
+            stiffness: params.normal_stiffness,
+            damping: params.normal_damping,
+            effective_mass: self.effective_mass(),
+            diameter: self.config.system.disk_diameter,
+            clamped: self.config.contact.clamp_normal,
+            attraction: 0.0,
+        }
+    }
+}
+
+/// What one impact did, measured from the engine's steps.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ImpactOutcome {
+    /// Time from first touch to the end of the force, both interpolated linearly between
+    /// steps: the touch from the free flight before it (exact), the end from the last step
+    /// with a force and the first without (the zero of `δ`, or of `k δ + γ m δ'` when the
+    /// force is clamped).
+    pub duration: f64,
+    /// Steps with a nonzero contact force.
+    pub contact_steps: u64,
+    pub time_step: f64,
+    /// `e_n = −u_n'/u_n`.
+    pub normal_restitution: f64,
+    /// `e_t = v_t'/v_t` of the moving disk's centre (`None` without tangential velocity).
+    pub tangential_restitution: Option<f64>,
+    /// Contact-point slip before and after, `u = v_t + ω r` (relative, for a pair).
+    pub slip_before: f64,
+    pub slip_after: f64,
+    /// Spin of the moving disk after the impact.
+    pub spin_after: f64,
+    /// Tangential velocity of the moving disk after the impact.
+    pub tangential_velocity_after: f64,
+    /// Largest overlap over the steps.
+    pub max_overlap: f64,
+    /// Kinetic energy (translation and rotation, all disks) before and after.
+    pub energy_before: f64,
+    pub energy_after: f64,
+    /// Some step truncated the tangential force at the Coulomb limit.
+    pub slid: bool,
+}
+
+/// Run one impact with the engine's stepper and measure it.
+pub fn run_impact(setup: &ImpactSetup) -> ImpactOutcome {
+    let mut config = setup.config.clone();
+    config.drive.amplitude = 0.0;
+    config.bottom.damping = 0.0;
+    config.external.acceleration = [0.0, 0.0];
+    config.capillary.wet = false;
+    config.system.container_radius = FLAT_WALL_RADIUS;
+    let sigma = config.system.disk_diameter;
+    let radius = 0.5 * sigma;
+    let dt = config.time_step();
+    let v_n = setup.speed;
+    let v_t = v_n * setup.angle_deg.to_radians().tan();
+    let gap = v_n * dt * (2.0 + setup.phase);
+    let m_eff = setup.effective_mass();
+    let contact = setup.normal_contact();
+
+    // Normal along +y from the target to the moving disk; tangent along +x. The slip of the
+    // moving disk's contact point (at −r ŷ) is u = v_x + ω r.
+    let (positions, velocities) = match setup.target {
+        Target::Wall => {
+            let y = -(FLAT_WALL_RADIUS - radius) + gap;
+            (vec![Vec2::new(0.0, y)], vec![Vec2::new(v_t, -v_n)])
+        }
+        Target::Disk => {
+            let y = 0.5 * (sigma + gap);
+            (
+                vec![Vec2::new(0.0, y), Vec2::new(0.0, -y)],
+                vec![
+                    Vec2::new(0.5 * v_t, -0.5 * v_n),
+                    Vec2::new(-0.5 * v_t, 0.5 * v_n),
+                ],
+            )
+        }
+    };
+    config.system.disks = positions.len();
+    let mut disks = Disks::at_rest(positions, sigma, config.system.disk_mass);
+    disks.velocity = velocities;
+    disks.spin[0] = setup.spin;
+    let mut world = World::new(&config, disks);
+    let mut stepper = Stepper::new(&config);
+    stepper.prepare(&mut world);
+
+    let overlap = |w: &World| -> (f64, f64) {
+        let d = &w.disks;
+        match setup.target {
+            Target::Wall => {
+                let rho = d.position[0].norm();
+                let normal = -d.position[0] / rho;
+                (rho + radius - FLAT_WALL_RADIUS, -d.velocity[0].dot(&normal))
+            }
+            Target::Disk => {
+                let s = d.position[0] - d.position[1];
+                let r = s.norm();
+                (sigma - r, -(d.velocity[0] - d.velocity[1]).dot(&(s / r)))
+            }
+        }
+    };
+    let slip = |w: &World| -> f64 {
+        let d = &w.disks;
+        match setup.target {
+            Target::Wall => d.velocity[0].x + d.spin[0] * radius,
+            Target::Disk => (d.velocity[0].x - d.velocity[1].x) + radius * (d.spin[0] + d.spin[1]),
+        }
+    };
+    let end_function = |delta: f64, rate: f64| -> f64 {
+        if contact.clamped {
+            contact.stiffness * delta + contact.damping * m_eff * rate
+        } else {
+            delta
+        }
+    };
+    let energy = |w: &World| w.disks.kinetic_energy() + w.disks.rotational_energy();
+
+    let energy_before = energy(&world);
+    let slip_before = slip(&world);
+    // Free flight is exact: the touch time follows from the initial gap.
+    let touch = gap / v_n;
+    let mut last_force: Option<(f64, f64)> = None;
+    let mut end = None;
+    let mut contact_steps = 0;
+    let mut max_overlap: f64 = 0.0;
+    let mut slid = false;
+    let max_steps = (100.0 / dt) as u64;
+    while world.step < max_steps {
+        stepper.step(&mut world);
+        let (delta, rate) = overlap(&world);
+        let t = world.time();
+        max_overlap = max_overlap.max(delta);
+        let force_on = delta > 0.0 && (!contact.clamped || end_function(delta, rate) > 0.0);
+        slid |= delta > 0.0 && step_slid(&stepper, &world, &setup.target);
+        if force_on {
+            contact_steps += 1;
+            last_force = Some((t, end_function(delta, rate)));
+        } else if let Some((t_prev, g_prev)) = last_force {
+            let g = end_function(delta, rate);
+            let g = if contact.clamped && delta <= 0.0 {
+                g.min(0.0)
+            } else {
+                g
+            };
+            end = Some(t_prev + dt * g_prev / (g_prev - g));
+            break;
+        }
+    }
+    // A few steps of free flight after the contact (nothing changes, but a clamped contact
+    // may still overlap slightly after its force ends).
+    for _ in 0..3 {
+        stepper.step(&mut world);
+    }
+    let end = end.unwrap_or(f64::NAN);
+    let (_, rate_after) = overlap(&world);
+    let d = &world.disks;
+    let moving_v_t = d.velocity[0].x;
+    let v_t_before = match setup.target {
+        Target::Wall => v_t,
+        Target::Disk => 0.5 * v_t,
+    };
+    ImpactOutcome {
+        duration: end - touch,
+        contact_steps,
+        time_step: dt,
+        normal_restitution: -rate_after / v_n,
+        tangential_restitution: (v_t != 0.0).then(|| moving_v_t / v_t_before),
+        slip_before,
+        slip_after: slip(&world),
+        spin_after: d.spin[0],
+        tangential_velocity_after: moving_v_t,
+        max_overlap,
+        energy_before,
+        energy_after: energy(&world),
+        slid,
+    }
+}
+
+/// Whether the current step's tangential force sits at the Coulomb limit: the stored shear
+/// was rescaled, which the engine reports through the force ratio `|F_t| = μ |F_n|`.
+fn step_slid(stepper: &Stepper, world: &World, target: &Target) -> bool {
+    let d = &world.disks;
+    let (n, mu) = match target {
+        Target::Wall => (
+            -d.position[0] / d.position[0].norm(),
+            stepper.wall_law.friction,
+        ),
+        Target::Disk => {
+            let s = d.position[0] - d.position[1];
+            (s / s.norm(), stepper.pair_laws.contact.friction)
+        }
+    };
+    let f = d.force[0];
+    let f_n = f.dot(&n);
+    let f_t = f.x * n.y - f.y * n.x;
+    f_n > 0.0 && (f_t.abs() - mu * f_n).abs() <= 1e-12 * f_n.abs()
+}
+
+/// The normal law's name as `swirl collide` spells it.
+pub fn law_name(law: NormalLaw) -> &'static str {
+    match law {
+        NormalLaw::Hertz => "hertz",
+        NormalLaw::Linear => "linear",
+    }
+}
