@@ -41,3 +41,77 @@ pub fn oblique_wall() -> CaseReport {
     impacts::oblique_sweeps(&mut r);
     r
 }
+
+pub mod capillary;
+pub mod friction;
+pub mod golden;
+pub mod integrator;
+pub mod neighbours;
+pub mod q6;
+
+/// Case 6: Coulomb friction.
+pub fn friction() -> CaseReport {
+    let mut r = CaseReport::new("06-friction");
+    friction::run(&mut r);
+    r
+}
+
+/// Case 7: capillary bridges.
+pub fn capillary() -> CaseReport {
+    let mut r = CaseReport::new("07-capillary");
+    capillary::run(&mut r);
+    r
+}
+
+/// Case 8: q6.
+pub fn q6() -> CaseReport {
+    let mut r = CaseReport::new("08-q6");
+    q6::run(&mut r);
+    r
+}
+
+/// Case 9: the integrator.
+pub fn integrator() -> CaseReport {
+    let mut r = CaseReport::new("09-integrator");
+    integrator::run(&mut r);
+    r
+}
+
+/// Case 10: neighbour search.
+pub fn neighbours() -> CaseReport {
+    let mut r = CaseReport::new("10-neighbours");
+    neighbours::run(&mut r);
+    r
+}
+
+/// Case 11: determinism.
+pub fn determinism() -> CaseReport {
+    let mut r = CaseReport::new("11-determinism");
+    golden::determinism(&mut r);
+    r
+}
+
+/// Case 12: golden swirling runs against the committed snapshots.
+pub fn golden() -> CaseReport {
+    let mut r = CaseReport::new("12-golden");
+    golden::golden(&mut r);
+    r
+}
+
+/// Every case, in the order of the report.
+pub fn all() -> Vec<fn() -> CaseReport> {
+    vec![
+        linear_pair,
+        hertz_elastic_pair,
+        hertz_damped_pair,
+        wall_normal,
+        oblique_wall,
+        friction,
+        capillary,
+        q6,
+        integrator,
+        neighbours,
+        determinism,
+        golden,
+    ]
+}
