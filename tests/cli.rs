@@ -103,3 +103,52 @@ fn bad_input_is_a_clear_error_not_a_panic() {
         );
     }
 }
+
+#[test]
+fn collide_prints_the_engine_next_to_the_reference_as_json() {
+    let out = swirl(&[
+        "collide", "--law", "hertz", "--wall", "--speed", "1", "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let measured = v["measured"]["normal_restitution"].as_f64().unwrap();
+    let reference = v["reference_ode"]["normal_restitution"].as_f64().unwrap();
+    // VALIDATION.md §3: wall e(v = 1) = 0.9827956 unclamped; engine within 2e-4.
+    assert!((reference - 0.9827956).abs() < 5e-8, "{reference}");
+    assert!((measured - reference).abs() < 2e-4, "{measured}");
+}
+
+#[test]
+fn collide_rejects_bad_input_with_a_message() {
+    for args in [
+        vec!["collide", "--speed", "0"],
+        vec!["collide", "--speed", "1", "--angle", "95"],
+        vec!["collide", "--speed", "1", "--set", "wall.frction=1"],
+    ] {
+        let out = swirl(&args);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("swirl: error:"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn validate_writes_a_report_with_every_case() {
+    let dir = scratch("validate");
+    let out = swirl(&["validate", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let md = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    for id in ["01-linear-pair", "05-oblique-wall", "12-golden"] {
+        assert!(md.contains(id), "{id}");
+    }
+    assert!(!md.contains("FAIL"));
+    assert!(dir.join("oblique-synchronized.svg").exists());
+}

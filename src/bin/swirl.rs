@@ -37,6 +37,54 @@ enum Command {
     Config(ConfigArgs),
     /// Print per-disk q6, neighbour count and class of an (extended) XYZ file.
     Analyze(AnalyzeArgs),
+    /// Run the validation suite and write its report (README.md and SVG figures).
+    Validate(ValidateArgs),
+    /// One two-disk or disk–wall impact with the engine, next to its reference.
+    Collide(CollideArgs),
+}
+
+#[derive(Args)]
+struct ValidateArgs {
+    /// Report directory (created if needed).
+    #[arg(long, short, default_value = "reports/validation")]
+    out: PathBuf,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum LawArg {
+    Hertz,
+    Linear,
+}
+
+#[derive(Args)]
+struct CollideArgs {
+    /// Normal force law.
+    #[arg(long, value_enum, default_value = "hertz")]
+    law: LawArg,
+    /// Clamp the normal force at zero (no attraction at the end of the contact).
+    #[arg(long)]
+    clamp: bool,
+    /// Hit the resting wall instead of an identical free disk.
+    #[arg(long)]
+    wall: bool,
+    /// Normal approach speed (relative speed for a pair).
+    #[arg(long)]
+    speed: f64,
+    /// Incidence angle from the normal in degrees (tangential velocity = speed · tan angle).
+    #[arg(long, default_value_t = 0.0)]
+    angle: f64,
+    /// Initial spin of the moving disk.
+    #[arg(long, default_value_t = 0.0)]
+    spin: f64,
+    /// Where in a step the contact begins, in [0, 1).
+    #[arg(long, default_value_t = 0.5)]
+    phase: f64,
+    /// Override parameters, e.g. `--set wall.friction=0.3` (see `swirl config`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -92,6 +140,8 @@ fn main() -> ExitCode {
             print!("{}", describe_config(&c));
         }),
         Command::Analyze(args) => analyze(args),
+        Command::Validate(args) => validate(args),
+        Command::Collide(args) => collide(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -338,4 +388,250 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
         })
     };
     result.map_err(|e| format!("writing the analysis: {e}"))
+}
+
+fn validate(args: ValidateArgs) -> Result<(), String> {
+    use swirl::validation::report::{run_all, write_report};
+    let results = run_all(|title| eprintln!("done: {title}"));
+    let command = format!("swirl validate --out {}", args.out.display());
+    let all_passed = write_report(&args.out, &results, &command)
+        .map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let total: usize = results.iter().map(|(r, _)| r.checks.len()).sum();
+    let failed: Vec<String> = results
+        .iter()
+        .flat_map(|(r, _)| {
+            r.checks
+                .iter()
+                .filter(|c| !c.passed())
+                .map(|c| c.to_string())
+        })
+        .collect();
+    println!(
+        "{} of {total} checks passed in {} cases; report: {}",
+        total - failed.len(),
+        results.len(),
+        args.out.join("README.md").display()
+    );
+    if all_passed {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} checks failed:\n{}",
+            failed.len(),
+            failed.join("\n")
+        ))
+    }
+}
+
+fn collide(args: CollideArgs) -> Result<(), String> {
+    use swirl::config::NormalLaw;
+    use swirl::validation::impact::{law_name, run_impact, ImpactSetup, Target};
+    use swirl::validation::reference::{
+        hertz_elastic, linear_impact, normal_impact, rigid_oblique, LinearEnding,
+    };
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        return Err(format!(
+            "--speed: must be a finite number > 0, got {}",
+            args.speed
+        ));
+    }
+    if !(args.angle.is_finite() && (0.0..90.0).contains(&args.angle)) {
+        return Err(format!(
+            "--angle: must be in [0, 90) degrees, got {}",
+            args.angle
+        ));
+    }
+    if !args.spin.is_finite() {
+        return Err(format!("--spin: must be finite, got {}", args.spin));
+    }
+    if !(0.0..1.0).contains(&args.phase) {
+        return Err(format!("--phase: must be in [0, 1), got {}", args.phase));
+    }
+    let mut config = Config::default()
+        .with_overrides(&args.set)
+        .map_err(|e| e.to_string())?;
+    config.contact.normal_law = match args.law {
+        LawArg::Hertz => NormalLaw::Hertz,
+        LawArg::Linear => NormalLaw::Linear,
+    };
+    config.contact.clamp_normal = args.clamp;
+    config.validate().map_err(|e| e.to_string())?;
+    let target = if args.wall {
+        Target::Wall
+    } else {
+        Target::Disk
+    };
+    let mut setup = ImpactSetup::new(&config, target, args.speed);
+    setup.angle_deg = args.angle;
+    setup.spin = args.spin;
+    setup.phase = args.phase;
+    let out = run_impact(&setup);
+    if !out.duration.is_finite() {
+        return Err("the contact did not end within 100 time units".into());
+    }
+    let contact = setup.normal_contact();
+    let ode = normal_impact(&contact, args.speed);
+    let closed_form = match (contact.law, contact.damping == 0.0) {
+        (NormalLaw::Linear, _) => {
+            let ending = if contact.clamped {
+                LinearEnding::Force
+            } else {
+                LinearEnding::Overlap
+            };
+            let (t_c, e) = linear_impact(
+                contact.stiffness,
+                contact.damping,
+                contact.effective_mass,
+                ending,
+            );
+            let d = swirl::validation::reference::linear_max_overlap(
+                contact.stiffness,
+                contact.damping,
+                contact.effective_mass,
+                args.speed,
+            );
+            Some((t_c, e, Some(d)))
+        }
+        (NormalLaw::Hertz, true) => {
+            let (t_c, d) = hertz_elastic(
+                contact.stiffness,
+                contact.effective_mass,
+                contact.diameter,
+                args.speed,
+            );
+            Some((t_c, 1.0, Some(d)))
+        }
+        _ => None,
+    };
+    let radius = 0.5 * config.system.disk_diameter;
+    let v_t = args.speed * args.angle.to_radians().tan();
+    let tangential_reference = (args.wall && (v_t != 0.0 || args.spin != 0.0)).then(|| {
+        let (v_t_after, spin_after, slip_after) = rigid_oblique(
+            args.speed,
+            v_t,
+            args.spin,
+            radius,
+            ode.restitution,
+            config.wall.friction,
+            0.0,
+        );
+        serde_json::json!({
+            "theory": "rigid-body impulse theory with Coulomb friction, beta_t = 0, e_n from the ODE",
+            "tangential_velocity_after": v_t_after,
+            "spin_after": spin_after,
+            "slip_after": slip_after,
+        })
+    });
+    let report = serde_json::json!({
+        "law": law_name(contact.law),
+        "clamped": contact.clamped,
+        "target": if args.wall { "wall" } else { "disk" },
+        "speed": args.speed,
+        "angle_deg": args.angle,
+        "spin": args.spin,
+        "time_step": out.time_step,
+        "measured": out,
+        "reference_ode": {
+            "solver": "ode_solvers DOP853, rtol 1e-13",
+            "duration": ode.duration,
+            "normal_restitution": ode.restitution,
+            "max_overlap": ode.max_overlap,
+        },
+        "reference_closed_form": closed_form.map(|(t_c, e, d)| serde_json::json!({
+            "duration": t_c, "normal_restitution": e, "max_overlap": d,
+        })),
+        "reference_tangential": tangential_reference,
+    });
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).expect("JSON"));
+        return Ok(());
+    }
+    println!(
+        "{} impact, {} law{}, v_n = {}, angle {}°, spin {}, dt = {:.4e} ({} steps in contact)",
+        if args.wall {
+            "disk–wall"
+        } else {
+            "disk–disk"
+        },
+        law_name(contact.law),
+        if contact.clamped { " (clamped)" } else { "" },
+        args.speed,
+        args.angle,
+        args.spin,
+        out.time_step,
+        out.contact_steps
+    );
+    println!(
+        "{:<28} {:>16} {:>16} {:>16}",
+        "quantity", "engine", "ODE", "closed form"
+    );
+    let cf = |k: usize| -> String {
+        match closed_form {
+            Some((t, e, d)) => match k {
+                0 => format!("{t:.9e}"),
+                1 => format!("{e:.9}"),
+                _ => d.map_or("-".into(), |d| format!("{d:.9e}")),
+            },
+            None => "-".into(),
+        }
+    };
+    println!(
+        "{:<28} {:>16.9e} {:>16.9e} {:>16}",
+        "contact duration",
+        out.duration,
+        ode.duration,
+        cf(0)
+    );
+    println!(
+        "{:<28} {:>16.9} {:>16.9} {:>16}",
+        "normal restitution e_n",
+        out.normal_restitution,
+        ode.restitution,
+        cf(1)
+    );
+    println!(
+        "{:<28} {:>16.9e} {:>16.9e} {:>16}",
+        "largest overlap",
+        out.max_overlap,
+        ode.max_overlap,
+        cf(2)
+    );
+    if let Some(t) = &tangential_reference {
+        let v_ref = t["tangential_velocity_after"].as_f64().unwrap_or(f64::NAN);
+        println!(
+            "{:<28} {:>16.9} {:>16} {:>16.9}",
+            "tangential velocity after", out.tangential_velocity_after, "-", v_ref
+        );
+        if let Some(e_t) = out.tangential_restitution {
+            println!(
+                "{:<28} {:>16.9} {:>16} {:>16.9}",
+                "tangential restitution e_t",
+                e_t,
+                "-",
+                v_ref / v_t
+            );
+        }
+        println!(
+            "{:<28} {:>16.9} {:>16} {:>16.9}",
+            "rebound spin",
+            out.spin_after,
+            "-",
+            t["spin_after"].as_f64().unwrap_or(f64::NAN)
+        );
+        println!(
+            "{:<28} {:>16.9} {:>16} {:>16.9}",
+            "contact-point slip after",
+            out.slip_after,
+            "-",
+            t["slip_after"].as_f64().unwrap_or(f64::NAN)
+        );
+        println!("(tangential closed form: rigid-body impulse theory with β_t = 0; the compliant DEM contact rebounds tangentially, β_t ≈ 0.89, see reports/validation)");
+    } else {
+        println!("{:<28} {:>16.9}", "rebound spin", out.spin_after);
+    }
+    println!(
+        "{:<28} {:>16.9e} -> {:.9e}",
+        "kinetic energy", out.energy_before, out.energy_after
+    );
+    Ok(())
 }

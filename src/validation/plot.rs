@@ -1,1 +1,242 @@
-//! SVG plots for the validation report.
+//! SVG plots for the validation report: references as lines, engine measurements as
+//! markers, linear or logarithmic axes, a legend.
+
+use super::Figure;
+use std::fmt::Write;
+
+const WIDTH: f64 = 760.0;
+const HEIGHT: f64 = 480.0;
+const LEFT: f64 = 90.0;
+const RIGHT: f64 = 20.0;
+const TOP: f64 = 40.0;
+const BOTTOM: f64 = 60.0;
+const COLOURS: [&str; 6] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+];
+
+struct Axis {
+    lo: f64,
+    hi: f64,
+    log: bool,
+}
+
+impl Axis {
+    fn new(values: impl Iterator<Item = f64>, log: bool) -> Axis {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+            let v = if log { v.log10() } else { v };
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        if !lo.is_finite() {
+            (lo, hi) = (0.0, 1.0);
+        }
+        if hi - lo < 1e-12 * lo.abs().max(1e-300) {
+            let pad = if log { 0.5 } else { 0.05 * lo.abs().max(1e-9) };
+            (lo, hi) = (lo - pad, hi + pad);
+        }
+        let pad = 0.05 * (hi - lo);
+        if log {
+            Axis {
+                lo: (lo - pad).floor().min(lo - pad),
+                hi: (hi + pad).ceil().max(hi + pad),
+                log,
+            }
+        } else {
+            Axis {
+                lo: lo - pad,
+                hi: hi + pad,
+                log,
+            }
+        }
+    }
+
+    fn fraction(&self, v: f64) -> f64 {
+        let v = if self.log { v.log10() } else { v };
+        (v - self.lo) / (self.hi - self.lo)
+    }
+
+    /// Tick positions (in data units) and labels.
+    fn ticks(&self) -> Vec<(f64, String)> {
+        if self.log {
+            let (a, b) = (self.lo.ceil() as i32, self.hi.floor() as i32);
+            let step = ((b - a) / 8).max(1);
+            (a..=b)
+                .step_by(step as usize)
+                .map(|k| (10f64.powi(k), format!("1e{k}")))
+                .collect()
+        } else {
+            let span = self.hi - self.lo;
+            let raw = span / 6.0;
+            let mag = 10f64.powf(raw.log10().floor());
+            let step = [1.0, 2.0, 5.0, 10.0]
+                .iter()
+                .map(|m| m * mag)
+                .find(|s| *s >= raw)
+                .unwrap_or(10.0 * mag);
+            let mut t = (self.lo / step).ceil() * step;
+            let mut out = Vec::new();
+            while t <= self.hi + 1e-9 * step {
+                let label = if step >= 1.0 && t.abs() < 1e6 {
+                    format!("{t:.0}")
+                } else if (1e-3..1e4).contains(&step) {
+                    let digits = (-step.log10().floor()).max(0.0) as usize;
+                    format!("{t:.digits$}")
+                } else {
+                    format!("{t:.2e}")
+                };
+                out.push((t, label));
+                t += step;
+            }
+            out
+        }
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The figure as an SVG document.
+pub fn svg(figure: &Figure) -> String {
+    let xs = figure
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0));
+    let ys = figure
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1));
+    let x_axis = Axis::new(xs, figure.log_x);
+    let y_axis = Axis::new(ys, figure.log_y);
+    let plot_w = WIDTH - LEFT - RIGHT;
+    let plot_h = HEIGHT - TOP - BOTTOM;
+    let px = |x: f64| LEFT + x_axis.fraction(x) * plot_w;
+    let py = |y: f64| TOP + (1.0 - y_axis.fraction(y)) * plot_h;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        out,
+        r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
+        WIDTH / 2.0,
+        escape(&figure.title)
+    );
+    let _ = writeln!(
+        out,
+        r##"<rect x="{LEFT}" y="{TOP}" width="{plot_w}" height="{plot_h}" fill="none" stroke="#333"/>"##
+    );
+    for (t, label) in x_axis.ticks() {
+        let x = px(t);
+        let _ = writeln!(
+            out,
+            r##"<line x1="{x:.1}" y1="{TOP}" x2="{x:.1}" y2="{:.1}" stroke="#ddd"/><text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
+            TOP + plot_h,
+            TOP + plot_h + 16.0,
+            escape(&label)
+        );
+    }
+    for (t, label) in y_axis.ticks() {
+        let y = py(t);
+        let _ = writeln!(
+            out,
+            r##"<line x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
+            LEFT + plot_w,
+            LEFT - 6.0,
+            y + 4.0,
+            escape(&label)
+        );
+    }
+    let _ = writeln!(
+        out,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+        LEFT + plot_w / 2.0,
+        HEIGHT - 18.0,
+        escape(&figure.x_label)
+    );
+    let _ = writeln!(
+        out,
+        r#"<text x="18" y="{:.1}" text-anchor="middle" transform="rotate(-90 18 {:.1})">{}</text>"#,
+        TOP + plot_h / 2.0,
+        TOP + plot_h / 2.0,
+        escape(&figure.y_label)
+    );
+    let visible = |p: &(f64, f64)| {
+        p.0.is_finite()
+            && p.1.is_finite()
+            && (!figure.log_x || p.0 > 0.0)
+            && (!figure.log_y || p.1 > 0.0)
+    };
+    for (k, series) in figure.series.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        if series.line {
+            let points: Vec<String> = series
+                .points
+                .iter()
+                .filter(|p| visible(p))
+                .map(|&(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
+                .collect();
+            let _ = writeln!(
+                out,
+                r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.5"/>"#,
+                points.join(" ")
+            );
+        } else {
+            for &(x, y) in series.points.iter().filter(|p| visible(p)) {
+                let _ = writeln!(
+                    out,
+                    r#"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="none" stroke="{colour}" stroke-width="1.5"/>"#,
+                    px(x),
+                    py(y)
+                );
+            }
+        }
+    }
+    let legend_w = 26.0
+        + 6.5
+            * figure
+                .series
+                .iter()
+                .map(|s| s.label.chars().count())
+                .max()
+                .unwrap_or(0) as f64;
+    let _ = writeln!(
+        out,
+        r##"<rect x="{:.1}" y="{:.1}" width="{legend_w:.1}" height="{:.1}" fill="white" fill-opacity="0.85" stroke="#bbb"/>"##,
+        LEFT + 4.0,
+        TOP + 4.0,
+        16.0 * figure.series.len() as f64 + 4.0
+    );
+    for (k, series) in figure.series.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let ly = TOP + 14.0 + 16.0 * k as f64;
+        let lx = LEFT + 10.0;
+        if series.line {
+            let _ = writeln!(
+                out,
+                r#"<line x1="{lx}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="1.5"/>"#,
+                lx + 20.0
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                r#"<circle cx="{:.1}" cy="{ly:.1}" r="3.5" fill="none" stroke="{colour}" stroke-width="1.5"/>"#,
+                lx + 10.0
+            );
+        }
+        let _ = writeln!(
+            out,
+            r##"<text x="{:.1}" y="{:.1}" fill="#222">{}</text>"##,
+            lx + 26.0,
+            ly + 4.0,
+            escape(&series.label)
+        );
+    }
+    out.push_str("</svg>\n");
+    out
+}

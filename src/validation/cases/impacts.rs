@@ -529,7 +529,9 @@ pub fn oblique_sweeps(report: &mut CaseReport) {
         }
         table_et.push((angle, e_t_ref));
         engine2_et.push((angle, e_t));
-        sliding_et.push((angle, v_t_rigid / th.sin()));
+        if angle >= 55.0 {
+            sliding_et.push((angle, v_t_rigid / th.sin()));
+        }
     }
     // (c) Spin only (Chung & Ooi test 6 in 2D): v_t = 0, v_n = 1, β = −u'/u0 = x − 1.
     let e_n = wall_restitution(&engine_config, 1.0);
