@@ -79,7 +79,7 @@ impl Axis {
             while t <= self.hi + 1e-9 * step {
                 let label = if step >= 1.0 && t.abs() < 1e6 {
                     format!("{t:.0}")
-                } else if (1e-3..1e4).contains(&step) {
+                } else if (1e-9..1e4).contains(&step) && t.abs() < 1e4 {
                     let digits = (-step.log10().floor()).max(0.0) as usize;
                     format!("{t:.digits$}")
                 } else {
