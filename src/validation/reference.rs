@@ -354,12 +354,7 @@ pub fn rigid_oblique(
             -beta_t * u0,
         )
     } else {
-        let s = u0.signum();
-        (
-            v_t - s * impulse_limit,
-            spin - 2.0 * s * impulse_limit / radius,
-            u0 - 3.0 * s * impulse_limit,
-        )
+        rigid_sliding(v_n, v_t, spin, radius, e_n, mu)
     }
 }
 
