@@ -35,6 +35,7 @@
 //! assert!(world.disks.kinetic_energy() > 0.0);
 //! ```
 
+pub mod bench;
 pub mod checksum;
 pub mod config;
 pub mod contact;
@@ -43,7 +44,9 @@ pub mod init;
 pub mod io;
 pub mod neighbors;
 pub mod order;
+pub mod pair_pass;
 pub mod run;
+pub mod scenario;
 pub mod state;
 pub mod step;
 pub mod validation;

@@ -41,6 +41,33 @@ enum Command {
     Validate(ValidateArgs),
     /// One two-disk or disk–wall impact with the engine, next to its reference.
     Collide(CollideArgs),
+    /// Time K steps of a standard system: ns per particle-step, steps per second, contacts
+    /// per disk and the time split between neighbour search, pair forces, wall and
+    /// integration.
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// One of the benchmark scenarios (src/scenario.rs): random-start, clustered,
+    /// wet-cluster, pressed-pile. Without it (and without --init): the configured state point
+    /// from its random start.
+    #[arg(long, conflicts_with = "init")]
+    scenario: Option<String>,
+    /// Start from the disks of an (extended) XYZ file, at rest. N is taken from the file.
+    #[arg(long, value_name = "SNAPSHOT.xyz")]
+    init: Option<PathBuf>,
+    /// Steps to time.
+    #[arg(long, default_value_t = 20_000)]
+    steps: u64,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Also write the starting state as a LAMMPS data file (for benches/lammps/compare.sh).
+    #[arg(long, value_name = "FILE")]
+    lammps_data: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -142,6 +169,7 @@ fn main() -> ExitCode {
         Command::Analyze(args) => analyze(args),
         Command::Validate(args) => validate(args),
         Command::Collide(args) => collide(args),
+        Command::Bench(args) => bench(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -633,5 +661,70 @@ fn collide(args: CollideArgs) -> Result<(), String> {
         "{:<28} {:>16.9e} -> {:.9e}",
         "kinetic energy", out.energy_before, out.energy_after
     );
+    Ok(())
+}
+
+fn bench(args: BenchArgs) -> Result<(), String> {
+    use swirl::scenario::Scenario;
+    use swirl::step::Stepper;
+    let (system, world, stepper) = if let Some(name) = &args.scenario {
+        let scenario = Scenario::from_name(name).ok_or_else(|| {
+            let names: Vec<&str> = Scenario::ALL.iter().map(|s| s.name()).collect();
+            format!(
+                "unknown scenario '{name}'; choose one of {}",
+                names.join(", ")
+            )
+        })?;
+        if args.config.config.is_some() || !args.config.set.is_empty() || args.config.paper {
+            return Err(format!(
+                "the scenario '{name}' fixes its own configuration (src/scenario.rs); \
+                 --config and --set apply to the default state point or to --init"
+            ));
+        }
+        let (_, world, stepper) = scenario.build();
+        (name.clone(), world, stepper)
+    } else {
+        let snapshot = args.init.as_deref().map(read_snapshot).transpose()?;
+        let extra: Vec<String> = snapshot
+            .iter()
+            .map(|s| format!("system.disks={}", s.positions.len()))
+            .collect();
+        let config = effective_config(&args.config, &extra)?;
+        let (positions, system) = match snapshot {
+            Some(s) => {
+                let path = args.init.as_ref().expect("snapshot implies --init");
+                check_inside_container(&config, &s.positions)
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                (s.positions, path.display().to_string())
+            }
+            None => (
+                random_positions(&config).map_err(|e| format!("initial state: {e}"))?,
+                "default".to_owned(),
+            ),
+        };
+        let disks = Disks::at_rest(
+            positions,
+            config.system.disk_diameter,
+            config.system.disk_mass,
+        );
+        let mut world = World::new(&config, disks);
+        let mut stepper = Stepper::new(&config);
+        stepper.prepare(&mut world);
+        (system, world, stepper)
+    };
+    if let Some(path) = &args.lammps_data {
+        let half_width = 2.0 * (world.container.radius + world.container.amplitude);
+        fs::write(path, swirl::io::lammps::write_data(&world, half_width))
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    let report = swirl::bench::bench(&system, &world, &stepper, args.steps);
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).expect("report serialises")
+        );
+    } else {
+        print!("{}", report.table());
+    }
     Ok(())
 }

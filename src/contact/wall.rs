@@ -35,7 +35,7 @@ pub struct WallContact {
 /// `n_w = −s/ρ`, tangent `t_w = ẑ × n_w`, `u_n = (v_i − v_c)·n_w`,
 /// `u_t = (v_i − v_c)·t_w − (σ_i/2) ω_i`, effective mass `m_i`, diameter `d = σ_i`; the
 /// normal and tangential laws are those of a disk pair with the wall's parameters.
-#[inline]
+#[inline(always)]
 pub fn wall_contact(
     law: &SpringDashpot,
     disk: &WallKinematics,

@@ -1,4 +1,5 @@
 //! Reading and writing: extended XYZ snapshots, PNG pictures, the run's summary and series.
 
+pub mod lammps;
 pub mod picture;
 pub mod xyz;

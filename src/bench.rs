@@ -1,0 +1,129 @@
+//! `swirl bench`: the speed of the engine on one system, with the time split by stage.
+//!
+//! The system is stepped twice from the same state: once with the plain [`Stepper::step`]
+//! for the headline figures (no timer inside the loop), and once with
+//! [`Stepper::step_timed`] for the split between stages. The timed pass reads the clock six
+//! times per step, so its total is a little larger; the split is reported as it was measured.
+
+use crate::state::World;
+use crate::step::{StageTimes, Stepper};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// What `swirl bench --json` prints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BenchReport {
+    /// What was stepped (a scenario name, `default`, or a snapshot path).
+    pub system: String,
+    pub disks: usize,
+    pub steps: u64,
+    pub wall_time_seconds: f64,
+    pub ns_per_particle_step: f64,
+    pub steps_per_second: f64,
+    /// `(2 × pair contacts + wall contacts) / N`, averaged over the steps.
+    pub mean_contacts_per_disk: f64,
+    /// Pair contacts per step, averaged.
+    pub mean_pair_contacts: f64,
+    /// Candidate pairs in the Verlet list at the end.
+    pub candidate_pairs: usize,
+    pub neighbor_rebuilds: u64,
+    /// Nanoseconds per particle-step of each stage, from the timed pass.
+    pub split_ns_per_particle_step: StageSplit,
+}
+
+/// Per-stage cost in nanoseconds per particle-step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StageSplit {
+    pub neighbor_search: f64,
+    pub pair_forces: f64,
+    pub wall_and_drive: f64,
+    pub integration: f64,
+}
+
+impl StageSplit {
+    pub fn total(&self) -> f64 {
+        self.neighbor_search + self.pair_forces + self.wall_and_drive + self.integration
+    }
+}
+
+/// Step `world` for `steps` steps twice (plain, then timed by stage) from the same state.
+pub fn bench(system: &str, world: &World, stepper: &Stepper, steps: u64) -> BenchReport {
+    let n = world.disks.len();
+    let particle_steps = (steps as f64 * n as f64).max(1.0);
+
+    let mut plain_world = world.clone();
+    let mut plain = stepper.clone();
+    let rebuilds_before = plain.verlet.rebuilds;
+    let mut contacts = 0u64;
+    let mut touching = 0u64;
+    let started = Instant::now();
+    for _ in 0..steps {
+        plain.step(&mut plain_world);
+        contacts += plain.stats.contacts as u64;
+        touching += (2 * plain.stats.contacts + plain.stats.wall_contacts) as u64;
+    }
+    let wall = started.elapsed().as_secs_f64();
+
+    let mut timed_world = world.clone();
+    let mut timed = stepper.clone();
+    let mut times = StageTimes::default();
+    for _ in 0..steps {
+        timed.step_timed(&mut timed_world, &mut times);
+    }
+    let per = |d: std::time::Duration| d.as_secs_f64() * 1e9 / particle_steps;
+    let steps_f = (steps as f64).max(1.0);
+    BenchReport {
+        system: system.to_owned(),
+        disks: n,
+        steps,
+        wall_time_seconds: wall,
+        ns_per_particle_step: wall * 1e9 / particle_steps,
+        steps_per_second: steps as f64 / wall.max(1e-12),
+        mean_contacts_per_disk: touching as f64 / steps_f / n.max(1) as f64,
+        mean_pair_contacts: contacts as f64 / steps_f,
+        candidate_pairs: plain_world.pairs.entries.len(),
+        neighbor_rebuilds: plain.verlet.rebuilds - rebuilds_before,
+        split_ns_per_particle_step: StageSplit {
+            neighbor_search: per(times.neighbors),
+            pair_forces: per(times.pairs),
+            wall_and_drive: per(times.wall_and_drive),
+            integration: per(times.integration),
+        },
+    }
+}
+
+impl BenchReport {
+    /// The human-readable form.
+    pub fn table(&self) -> String {
+        let s = &self.split_ns_per_particle_step;
+        let total = s.total().max(1e-300);
+        let line = |name: &str, v: f64| {
+            format!(
+                "  {name:<16} {v:8.2} ns/particle-step  ({:4.1} %)\n",
+                100.0 * v / total
+            )
+        };
+        format!(
+            "{}: {} disks, {} steps in {:.3} s\n\
+             {:.2} ns per particle-step, {:.0} steps per second\n\
+             mean contacts per disk {:.3} (pair contacts per step {:.1}), {} candidate pairs, \
+             {} neighbour rebuilds\n\
+             time split (timed pass, {:.2} ns/particle-step in all):\n{}{}{}{}",
+            self.system,
+            self.disks,
+            self.steps,
+            self.wall_time_seconds,
+            self.ns_per_particle_step,
+            self.steps_per_second,
+            self.mean_contacts_per_disk,
+            self.mean_pair_contacts,
+            self.candidate_pairs,
+            self.neighbor_rebuilds,
+            s.total(),
+            line("neighbour search", s.neighbor_search),
+            line("pair forces", s.pair_forces),
+            line("wall and drive", s.wall_and_drive),
+            line("integration", s.integration),
+        )
+    }
+}

@@ -1,0 +1,52 @@
+//! A LAMMPS data file of the disks (`atom_style sphere`, 2D), so the peer engine can start
+//! from exactly the same state (`benches/lammps/`).
+
+use crate::state::World;
+use std::f64::consts::PI;
+use std::fmt::Write;
+
+/// The disks of `world` as a LAMMPS data file: one atom type, diameter and density per
+/// atom (2D: `density = m / (π r²)`, so LAMMPS gets the same mass), positions at z = 0,
+/// and a `Velocities` section with `v` and the spin `ω_z`. The box is a square of half-width
+/// `half_width` around the origin.
+pub fn write_data(world: &World, half_width: f64) -> String {
+    let d = &world.disks;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "swirl state at step {} (t = {:.17e})\n",
+        world.step,
+        world.time()
+    );
+    let _ = writeln!(out, "{} atoms\n1 atom types\n", d.len());
+    let _ = writeln!(out, "{:.17e} {:.17e} xlo xhi", -half_width, half_width);
+    let _ = writeln!(out, "{:.17e} {:.17e} ylo yhi", -half_width, half_width);
+    let _ = writeln!(out, "-0.5 0.5 zlo zhi\n\nAtoms # sphere\n");
+    for i in 0..d.len() {
+        let r = 0.5 * d.diameter[i];
+        let density = d.mass[i] / (PI * r * r);
+        let p = d.position[i];
+        let _ = writeln!(
+            out,
+            "{} 1 {:.17e} {:.17e} {:.17e} {:.17e} 0",
+            i + 1,
+            d.diameter[i],
+            density,
+            p.x,
+            p.y
+        );
+    }
+    let _ = writeln!(out, "\nVelocities\n");
+    for i in 0..d.len() {
+        let v = d.velocity[i];
+        let _ = writeln!(
+            out,
+            "{} {:.17e} {:.17e} 0 0 0 {:.17e}",
+            i + 1,
+            v.x,
+            v.y,
+            d.spin[i]
+        );
+    }
+    out
+}

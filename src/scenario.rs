@@ -1,0 +1,113 @@
+//! The standard systems of the benchmarks, built by the same code that the tests check
+//! (`tests/scenario.rs`), so a bench measures the system its name promises.
+//!
+//! All four have the default 250 disks:
+//! - [`Scenario::RandomStart`]: the default dry state point (A = 7, P = 120) from its random
+//!   start (seed 1); the disks are still, contacts are rare.
+//! - [`Scenario::Clustered`]: the same after [`CLUSTER_CYCLES`] drive cycles, when a dense
+//!   hexagonal cluster has formed and rolls with the bottom; contacts are still rare (the
+//!   drag carries the cluster along), but every disk has close neighbours.
+//! - [`Scenario::WetCluster`]: the default point with wet disks after [`CLUSTER_CYCLES`]
+//!   cycles: bridges hold most disks in a network.
+//! - [`Scenario::PressedPile`]: a resting container (A = 0) whose disks are pressed against
+//!   the wall by an in-plane body acceleration of magnitude [`PILE_ACCELERATION`] along −x
+//!   and settled for [`PILE_SETTLE_TIME`] time units with a bottom drag of
+//!   [`PILE_BOTTOM_DAMPING`]: a contact-dense static pile, about 3 contacts per disk, where
+//!   the pair law sets the cost.
+
+use crate::config::Config;
+use crate::init::random_positions;
+use crate::state::{Disks, World};
+use crate::step::Stepper;
+
+/// Drive cycles before the clustered and wet states are taken.
+pub const CLUSTER_CYCLES: u64 = 2;
+/// Body acceleration pressing the pile against the wall (along −x).
+pub const PILE_ACCELERATION: f64 = 10.0;
+/// Bottom drag while the pile settles and after (it only damps; the pile is at rest).
+pub const PILE_BOTTOM_DAMPING: f64 = 5.0;
+/// Settling time of the pile.
+pub const PILE_SETTLE_TIME: f64 = 15.0;
+
+/// One of the standard benchmark systems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scenario {
+    RandomStart,
+    Clustered,
+    WetCluster,
+    PressedPile,
+}
+
+impl Scenario {
+    pub const ALL: [Scenario; 4] = [
+        Scenario::RandomStart,
+        Scenario::Clustered,
+        Scenario::WetCluster,
+        Scenario::PressedPile,
+    ];
+
+    /// Short name used by benches, `swirl bench --scenario` and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scenario::RandomStart => "random-start",
+            Scenario::Clustered => "clustered",
+            Scenario::WetCluster => "wet-cluster",
+            Scenario::PressedPile => "pressed-pile",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Scenario> {
+        Scenario::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The configuration the scenario runs with (after its preparation).
+    pub fn config(self) -> Config {
+        let mut config = Config::default();
+        match self {
+            Scenario::RandomStart | Scenario::Clustered => {}
+            Scenario::WetCluster => config.capillary.wet = true,
+            Scenario::PressedPile => {
+                config.drive.amplitude = 0.0;
+                config.bottom.damping = PILE_BOTTOM_DAMPING;
+                config.external.acceleration = [-PILE_ACCELERATION, 0.0];
+            }
+        }
+        config
+    }
+
+    /// Steps of preparation before the measured state.
+    pub fn preparation_steps(self) -> u64 {
+        let config = self.config();
+        match self {
+            Scenario::RandomStart => 0,
+            Scenario::Clustered | Scenario::WetCluster => CLUSTER_CYCLES * config.steps_per_cycle(),
+            Scenario::PressedPile => (PILE_SETTLE_TIME / config.time_step()).round() as u64,
+        }
+    }
+
+    /// The prepared system, ready to step: its configuration, world and stepper.
+    pub fn build(self) -> (Config, World, Stepper) {
+        let config = self.config();
+        let positions =
+            random_positions(&config).expect("the default 250 disks can always be placed");
+        let disks = Disks::at_rest(
+            positions,
+            config.system.disk_diameter,
+            config.system.disk_mass,
+        );
+        let mut world = World::new(&config, disks);
+        let mut stepper = Stepper::new(&config);
+        stepper.prepare(&mut world);
+        for _ in 0..self.preparation_steps() {
+            stepper.step(&mut world);
+        }
+        (config, world, stepper)
+    }
+}
+
+/// Mean contacts per disk, `(2 × pair contacts + wall contacts) / N`, of the stepper's last
+/// force evaluation: the coordination number, counting the wall as a partner.
+pub fn contacts_per_disk(stepper: &Stepper, disks: usize) -> f64 {
+    let s = &stepper.stats;
+    (2 * s.contacts + s.wall_contacts) as f64 / disks.max(1) as f64
+}
