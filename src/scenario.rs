@@ -19,6 +19,8 @@ use crate::config::Config;
 use crate::init::random_positions;
 use crate::state::{Disks, World};
 use crate::step::Stepper;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
 
 /// Drive cycles before the clustered and wet states are taken.
 pub const CLUSTER_CYCLES: u64 = 2;
@@ -102,6 +104,64 @@ impl Scenario {
             stepper.step(&mut world);
         }
         (config, world, stepper)
+    }
+}
+
+/// A prepared state on disk: the scenario's world after its preparation steps.
+#[derive(Serialize, Deserialize)]
+struct CachedState {
+    scenario: String,
+    swirl_version: String,
+    preparation_steps: u64,
+    world: World,
+}
+
+impl Scenario {
+    /// Like [`Scenario::build`], but the prepared world is kept as JSON in `dir` and read
+    /// back on later calls (the clustered and wet states cost seconds to prepare). Old or
+    /// foreign files are ignored and replaced; delete `dir` to force a fresh preparation.
+    /// The benches use it so that a baseline and a change are measured on the same input.
+    pub fn build_cached(self, dir: &Path) -> (Config, World, Stepper) {
+        if let Some(world) = self.load_cached(dir) {
+            let config = self.config();
+            let mut stepper = Stepper::new(&config);
+            let mut world = world;
+            stepper.prepare(&mut world);
+            return (config, world, stepper);
+        }
+        let built = self.build();
+        let cached = CachedState {
+            scenario: self.name().to_owned(),
+            swirl_version: env!("CARGO_PKG_VERSION").to_owned(),
+            preparation_steps: self.preparation_steps(),
+            world: built.1.clone(),
+        };
+        // Best effort: a cache that cannot be written only costs time later.
+        if std::fs::create_dir_all(dir).is_ok() {
+            if let Ok(json) = serde_json::to_string(&cached) {
+                let path = self.cache_path(dir);
+                let partial = path.with_extension("json.partial");
+                if std::fs::write(&partial, json).is_ok() {
+                    let _ = std::fs::rename(&partial, &path);
+                }
+            }
+        }
+        built
+    }
+
+    /// The cached prepared world, if `dir` holds a current one.
+    pub fn load_cached(self, dir: &Path) -> Option<World> {
+        let text = std::fs::read_to_string(self.cache_path(dir)).ok()?;
+        let cached: CachedState = serde_json::from_str(&text).ok()?;
+        (cached.scenario == self.name()
+            && cached.swirl_version == env!("CARGO_PKG_VERSION")
+            && cached.preparation_steps == self.preparation_steps()
+            && cached.world.disks.len() == self.config().system.disks)
+            .then_some(cached.world)
+    }
+
+    fn cache_path(self, dir: &Path) -> std::path::PathBuf {
+        dir.join(format!("{}.json", self.name()))
     }
 }
 

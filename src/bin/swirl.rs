@@ -65,6 +65,10 @@ struct BenchArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Keep the prepared scenario states in this folder and reuse them (the benches use
+    /// target/bench-states).
+    #[arg(long, value_name = "DIR", requires = "scenario")]
+    state_cache: Option<PathBuf>,
     /// Also write the starting state as a LAMMPS data file (for benches/lammps/compare.sh).
     #[arg(long, value_name = "FILE")]
     lammps_data: Option<PathBuf>,
@@ -681,7 +685,10 @@ fn bench(args: BenchArgs) -> Result<(), String> {
                  --config and --set apply to the default state point or to --init"
             ));
         }
-        let (_, world, stepper) = scenario.build();
+        let (_, world, stepper) = match &args.state_cache {
+            Some(dir) => scenario.build_cached(dir),
+            None => scenario.build(),
+        };
         (name.clone(), world, stepper)
     } else {
         let snapshot = args.init.as_deref().map(read_snapshot).transpose()?;

@@ -1,0 +1,69 @@
+//! Criterion benches of the engine on the four standard systems of `src/scenario.rs`
+//! (250 disks each): the default dry state point from its random start, the same after the
+//! cluster has formed, a wet bridged cluster, and a pile pressed against the wall. For each:
+//! the pair-force pass, one full time step, the neighbour rebuild and the q6 analysis.
+//!
+//! `cargo bench --bench engine` runs them all; the prepared states are kept in
+//! `target/bench-states` so that reruns start at once and a baseline and a change see the
+//! same input. Compare a change against a baseline:
+//!
+//! ```text
+//! cargo bench --bench engine -- --save-baseline before
+//! # ... change the code ...
+//! cargo bench --bench engine -- --baseline before
+//! ```
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use std::path::Path;
+use std::time::Duration;
+use swirl::order::OrderAnalysis;
+use swirl::scenario::Scenario;
+use swirl::step::HistoryMode;
+
+fn state_cache() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench-states")
+}
+
+fn engine(c: &mut Criterion) {
+    for scenario in Scenario::ALL {
+        let (config, world, stepper) = scenario.build_cached(&state_cache());
+        let disks = world.disks.len() as u64;
+        let candidates = world.pairs.entries.len() as u64;
+        let mut group = c.benchmark_group(scenario.name());
+        group.measurement_time(Duration::from_secs(3));
+        group.warm_up_time(Duration::from_secs(1));
+
+        // Pairs per second: every candidate of the Verlet list is examined.
+        group.throughput(Throughput::Elements(candidates));
+        {
+            let (mut w, mut s) = (world.clone(), stepper.clone());
+            group.bench_function("pair forces", |b| {
+                b.iter(|| s.pair_forces(&mut w, HistoryMode::Keep))
+            });
+        }
+
+        // Particle-steps per second.
+        group.throughput(Throughput::Elements(disks));
+        {
+            let (mut w, mut s) = (world.clone(), stepper.clone());
+            group.bench_function("full step", |b| b.iter(|| s.step(&mut w)));
+        }
+        group.bench_function("neighbour rebuild", |b| {
+            b.iter_batched_ref(
+                || (world.clone(), stepper.clone()),
+                |(w, s)| s.rebuild_neighbors(w),
+                BatchSize::SmallInput,
+            )
+        });
+        {
+            let mut analysis = OrderAnalysis::default();
+            group.bench_function("q6 analysis", |b| {
+                b.iter(|| analysis.analyze(&world.disks.position, &config.order))
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, engine);
+criterion_main!(benches);
