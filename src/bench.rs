@@ -127,3 +127,83 @@ impl BenchReport {
         )
     }
 }
+
+/// What `swirl bench --sweep` prints: independent state points run on one thread and on
+/// several, with the same results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepReport {
+    pub points: usize,
+    pub steps_per_point: u64,
+    pub threads: usize,
+    pub one_thread_seconds: f64,
+    pub many_threads_seconds: f64,
+    /// `one_thread_seconds / many_threads_seconds`
+    pub speedup: f64,
+    /// Every point's final checksum is the same on one thread and on many.
+    pub same_results: bool,
+}
+
+/// Run `points` copies of the configured state point (seeds 1, 2, …, each from its random
+/// start) for `steps` steps, first on one thread and then on `threads`.
+pub fn sweep_bench(
+    config: &crate::config::Config,
+    points: usize,
+    steps: u64,
+    threads: usize,
+) -> Result<SweepReport, String> {
+    use crate::checksum::state_checksum;
+    use crate::init::random_positions;
+    use crate::state::Disks;
+    let configs: Vec<crate::config::Config> = (0..points)
+        .map(|k| {
+            let mut c = config.clone();
+            c.seed = config.seed + k as u64;
+            c
+        })
+        .collect();
+    for c in &configs {
+        random_positions(c).map_err(|e| format!("seed {}: {e}", c.seed))?;
+    }
+    let job = |c: &crate::config::Config| {
+        let positions = random_positions(c).expect("checked above");
+        let disks = Disks::at_rest(positions, c.system.disk_diameter, c.system.disk_mass);
+        let mut world = World::new(c, disks);
+        let mut stepper = Stepper::new(c);
+        stepper.prepare(&mut world);
+        for _ in 0..steps {
+            stepper.step(&mut world);
+        }
+        state_checksum(&world)
+    };
+    let started = Instant::now();
+    let serial = crate::sweep::run_parallel(&configs, 1, job)?;
+    let one = started.elapsed().as_secs_f64();
+    let started = Instant::now();
+    let parallel = crate::sweep::run_parallel(&configs, threads, job)?;
+    let many = started.elapsed().as_secs_f64();
+    Ok(SweepReport {
+        points,
+        steps_per_point: steps,
+        threads,
+        one_thread_seconds: one,
+        many_threads_seconds: many,
+        speedup: one / many.max(1e-12),
+        same_results: serial == parallel,
+    })
+}
+
+impl SweepReport {
+    pub fn table(&self) -> String {
+        format!(
+            "sweep: {} state points × {} steps\n  1 thread:   {:.2} s\n  {} threads: {:.2} s\n  \
+             speed-up {:.2}; results identical: {}\n",
+            self.points,
+            self.steps_per_point,
+            self.one_thread_seconds,
+            self.threads,
+            self.many_threads_seconds,
+            self.speedup,
+            if self.same_results { "yes" } else { "NO" }
+        )
+    }
+}

@@ -137,7 +137,11 @@ pub struct Numerics {
     /// Steps per linear contact time `t_c` when the time step is derived (the paper: 50).
     pub steps_per_contact: f64,
     /// Verlet-list skin: the list holds every pair closer than interaction range + skin, and
-    /// is rebuilt when some disk has moved more than half the skin.
+    /// is rebuilt when some disk has moved more than half the skin. The bits of a run do not
+    /// depend on it, only the speed: a thin skin keeps the list short (in a dense cluster
+    /// little more than the touching neighbours) while a rebuild costs about six steps;
+    /// 0.05 was the fastest of 0.02, 0.05, 0.1 and 0.3 from P = 15 to P = 120
+    /// (`reports/performance.md`).
     pub skin: f64,
 }
 
@@ -270,7 +274,7 @@ impl Default for Numerics {
         Numerics {
             time_step: None,
             steps_per_contact: 50.0,
-            skin: 0.3,
+            skin: 0.05,
         }
     }
 }

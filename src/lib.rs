@@ -49,6 +49,7 @@ pub mod run;
 pub mod scenario;
 pub mod state;
 pub mod step;
+pub mod sweep;
 pub mod validation;
 
 /// A 2D vector of the plane of the disks.

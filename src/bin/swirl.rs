@@ -65,6 +65,13 @@ struct BenchArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Instead of one system: time N independent state points of the configured system
+    /// (seeds seed, seed+1, …; --steps each) on one thread and on --threads.
+    #[arg(long, value_name = "N", conflicts_with_all = ["scenario", "init"])]
+    sweep: Option<usize>,
+    /// Worker threads of --sweep (default: one per core).
+    #[arg(long, requires = "sweep")]
+    threads: Option<usize>,
     /// Keep the prepared scenario states in this folder and reuse them (the benches use
     /// target/bench-states).
     #[arg(long, value_name = "DIR", requires = "scenario")]
@@ -671,6 +678,27 @@ fn collide(args: CollideArgs) -> Result<(), String> {
 fn bench(args: BenchArgs) -> Result<(), String> {
     use swirl::scenario::Scenario;
     use swirl::step::Stepper;
+    if let Some(points) = args.sweep {
+        if points == 0 {
+            return Err("--sweep needs at least one state point".into());
+        }
+        let threads = match args.threads {
+            Some(0) => return Err("--threads must be at least 1".into()),
+            Some(t) => t,
+            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        };
+        let config = effective_config(&args.config, &[])?;
+        let report = swirl::bench::sweep_bench(&config, points, args.steps, threads)?;
+        if args.json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&report).expect("report serialises")
+            );
+        } else {
+            print!("{}", report.table());
+        }
+        return Ok(());
+    }
     let (system, world, stepper) = if let Some(name) = &args.scenario {
         let scenario = Scenario::from_name(name).ok_or_else(|| {
             let names: Vec<&str> = Scenario::ALL.iter().map(|s| s.name()).collect();
