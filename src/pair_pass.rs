@@ -170,45 +170,69 @@ fn pair_pass(
     batch: &mut Batch,
     stats: &mut ForceStats,
 ) {
-    debug_assert_eq!(entries.len(), constants.len());
+    // Slices of one known length, so that one check per index covers every array.
+    let n_disks = disks.len();
+    let Disks {
+        position,
+        velocity,
+        spin,
+        diameter,
+        force,
+        torque,
+        ..
+    } = disks;
+    let position = &position[..n_disks];
+    let velocity = &velocity[..n_disks];
+    let spin = &spin[..n_disks];
+    let diameter = &diameter[..n_disks];
+    let force = &mut force[..n_disks];
+    let torque = &mut torque[..n_disks];
+    let limit_sq = &constants.limit_sq[..entries.len()];
+    let effective_mass = &constants.effective_mass[..entries.len()];
     batch.len = 0;
     for k in 0..entries.len() {
         let entry = &mut entries[k];
         let (i, j) = (entry.lo as usize, entry.hi as usize);
-        let sx = disks.position[i].x - disks.position[j].x;
-        let sy = disks.position[i].y - disks.position[j].y;
+        assert!(
+            i < n_disks && j < n_disks,
+            "pair ({i}, {j}) of {n_disks} disks"
+        );
+        let sx = position[i].x - position[j].x;
+        let sy = position[i].y - position[j].y;
         // `!(r² > limit²)`, as the scalar loop: a NaN distance is not skipped.
         #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must count as within
-        let within = !(sx * sx + sy * sy > constants.limit_sq[k]);
+        let within = !(sx * sx + sy * sy > limit_sq[k]);
         if !within {
             if advance && !entry.history.is_empty() {
                 entry.history = PairHistory::default();
             }
             continue;
         }
-        let n = batch.len;
+        // `batch.len < BATCH` always holds here (the batch is emptied when full); the
+        // `min` lets the compiler drop the checks of the lane writes.
+        let n = batch.len.min(BATCH - 1);
         batch.entry[n] = k as u32;
         batch.sx[n] = sx;
         batch.sy[n] = sy;
-        batch.vx[n] = disks.velocity[i].x - disks.velocity[j].x;
-        batch.vy[n] = disks.velocity[i].y - disks.velocity[j].y;
-        batch.spin_i[n] = disks.spin[i];
-        batch.spin_j[n] = disks.spin[j];
-        batch.diameter_i[n] = disks.diameter[i];
-        batch.diameter_j[n] = disks.diameter[j];
-        batch.effective_mass[n] = constants.effective_mass[k];
+        batch.vx[n] = velocity[i].x - velocity[j].x;
+        batch.vy[n] = velocity[i].y - velocity[j].y;
+        batch.spin_i[n] = spin[i];
+        batch.spin_j[n] = spin[j];
+        batch.diameter_i[n] = diameter[i];
+        batch.diameter_j[n] = diameter[j];
+        batch.effective_mass[n] = effective_mass[k];
         batch.shear[n] = entry.history.shear_displacement;
         batch.bridge[n] = if entry.history.bridge { 1.0 } else { 0.0 };
         batch.len = n + 1;
         if batch.len == BATCH {
             evaluate(laws, time_step, batch);
-            apply(batch, entries, disks, advance, stats);
+            apply(batch, entries, force, torque, advance, stats);
             batch.len = 0;
         }
     }
     if batch.len > 0 {
         evaluate(laws, time_step, batch);
-        apply(batch, entries, disks, advance, stats);
+        apply(batch, entries, force, torque, advance, stats);
         batch.len = 0;
     }
 }
@@ -369,19 +393,26 @@ fn redo_marked_lanes(laws: &PairLaws, dt: f64, b: &mut Batch) {
 fn apply(
     b: &Batch,
     entries: &mut [PairEntry],
-    disks: &mut Disks,
+    force: &mut [Vec2],
+    torque: &mut [f64],
     advance: bool,
     stats: &mut ForceStats,
 ) {
-    for k in 0..b.len {
+    let n_disks = force.len();
+    let torque = &mut torque[..n_disks];
+    for k in 0..b.len.min(BATCH) {
         let entry = &mut entries[b.entry[k] as usize];
         let (i, j) = (entry.lo as usize, entry.hi as usize);
-        disks.force[i].x += b.fx[k];
-        disks.force[i].y += b.fy[k];
-        disks.force[j].x -= b.fx[k];
-        disks.force[j].y -= b.fy[k];
-        disks.torque[i] += b.torque_i[k];
-        disks.torque[j] += b.torque_j[k];
+        assert!(
+            i < n_disks && j < n_disks,
+            "pair ({i}, {j}) of {n_disks} disks"
+        );
+        force[i].x += b.fx[k];
+        force[i].y += b.fy[k];
+        force[j].x -= b.fx[k];
+        force[j].y -= b.fy[k];
+        torque[i] += b.torque_i[k];
+        torque[j] += b.torque_j[k];
         if b.in_contact[k] != 0.0 {
             stats.contacts += 1;
             stats.max_pair_overlap = stats.max_pair_overlap.max(b.relative_overlap[k]);

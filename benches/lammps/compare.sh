@@ -18,6 +18,7 @@ swirl=target/release/swirl
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 dt=$($swirl config | sed -n 's/.*dt = \([^,]*\),.*/\1/p')
+skin=$($swirl config | sed -n 's/^skin = //p')   # the same neighbour skin for both engines
 
 json_field() { sed -n "s/.*\"$1\": \([-0-9.e+]*\).*/\1/p" | head -1; }
 
@@ -36,7 +37,7 @@ for system in random-start clustered pressed-pile; do
         z=$(echo "$out" | json_field mean_contacts_per_disk)
         lmp -in benches/lammps/swirl.in -log none -screen "$work/lmp.out" \
             -var data "$work/$system.data" -var steps "$steps" -var dt "$dt" \
-            -var A "$A" -var P 120 -var gb "$gb" -var gx "$gx" > /dev/null
+            -var A "$A" -var P 120 -var gb "$gb" -var gx "$gx" -var skin "$skin" > /dev/null
         loop=$(sed -n 's/^Loop time of \([0-9.e+-]*\) on 1 procs for \([0-9]*\) steps with \([0-9]*\) atoms.*/\1 \2 \3/p' "$work/lmp.out")
         lns=$(echo "$loop" | awk '{printf "%.3f", $1 * 1e9 / ($2 * $3)}')
         best_swirl=$(awk -v a="$ns" -v b="$best_swirl" 'BEGIN{print (b == "" || a < b) ? a : b}')
