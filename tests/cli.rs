@@ -152,3 +152,83 @@ fn validate_writes_a_report_with_every_case() {
     assert!(!md.contains("FAIL"));
     assert!(dir.join("oblique-synchronized.svg").exists());
 }
+
+#[test]
+fn bench_prints_speed_contacts_and_the_stage_split_as_json() {
+    let data = scratch("bench").with_extension("data");
+    let o = swirl(&[
+        "bench",
+        "--steps",
+        "2000",
+        "--json",
+        "--lammps-data",
+        data.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(v["disks"], 250);
+    assert_eq!(v["steps"], 2000);
+    for key in [
+        "ns_per_particle_step",
+        "steps_per_second",
+        "mean_contacts_per_disk",
+    ] {
+        assert!(
+            v[key].as_f64().is_some_and(|x| x.is_finite() && x >= 0.0),
+            "{key}"
+        );
+    }
+    let split = &v["split_ns_per_particle_step"];
+    for key in [
+        "neighbor_search",
+        "pair_forces",
+        "wall_and_drive",
+        "integration",
+    ] {
+        assert!(split[key].as_f64().is_some_and(|x| x > 0.0), "{key}");
+    }
+    // The LAMMPS data file holds every disk and its velocity.
+    let text = std::fs::read_to_string(&data).unwrap();
+    assert!(text.contains("250 atoms") && text.contains("Velocities"));
+    let _ = std::fs::remove_file(data);
+}
+
+#[test]
+fn bench_sweep_gives_the_same_results_on_one_and_two_threads() {
+    let o = swirl(&[
+        "bench",
+        "--sweep",
+        "3",
+        "--threads",
+        "2",
+        "--steps",
+        "500",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(v["same_results"], true);
+    assert_eq!(v["points"], 3);
+}
+
+#[test]
+fn bench_rejects_bad_input_with_a_message() {
+    for (args, expected) in [
+        (
+            vec!["bench", "--scenario", "sandpile"],
+            "unknown scenario 'sandpile'",
+        ),
+        (
+            vec!["bench", "--scenario", "clustered", "--set", "A=3"],
+            "fixes its own configuration",
+        ),
+        (vec!["bench", "--sweep", "0"], "at least one state point"),
+        (vec!["bench", "--set", "N=100000"], "initial state"),
+    ] {
+        let o = swirl(&args);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
