@@ -90,8 +90,10 @@ impl Stepper {
     }
 
     /// Build the neighbour list and compute the forces of the initial state, without
-    /// advancing any history.
+    /// advancing any history. Also recomputes the cached per-disk and per-pair constants:
+    /// call it again after changing the disks' masses or diameters by hand.
     pub fn prepare(&mut self, world: &mut World) {
+        self.disk_constants.rebuild(world);
         self.rebuild_neighbors(world);
         self.compute_forces(world, HistoryMode::Keep);
     }

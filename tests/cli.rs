@@ -232,3 +232,35 @@ fn bench_rejects_bad_input_with_a_message() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn bench_starts_from_the_disks_of_a_snapshot() {
+    let out = scratch("bench-init");
+    let o = swirl(&[
+        "run",
+        "--set",
+        "P=10",
+        "--cycles",
+        "1",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let snapshot = out.join("snapshot-cycle-0001.xyz");
+    let o = swirl(&[
+        "bench",
+        "--init",
+        snapshot.to_str().unwrap(),
+        "--set",
+        "P=10",
+        "--steps",
+        "200",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(v["disks"], 250);
+    assert_eq!(v["system"], snapshot.to_str().unwrap());
+    let _ = std::fs::remove_dir_all(out);
+}
