@@ -143,6 +143,11 @@ pub struct Numerics {
     /// 0.05 was the fastest of 0.02, 0.05, 0.1 and 0.3 from P = 15 to P = 120
     /// (`reports/performance.md`).
     pub skin: f64,
+    /// A run stops as unhealthy when a pair or wall overlap exceeds this fraction of the
+    /// contact's diameter (also on a non-finite value or a disk outside the container).
+    pub max_overlap: f64,
+    /// Accept an explicit `time_step` above `t_c/10` (otherwise an error).
+    pub allow_large_time_step: bool,
 }
 
 /// The protocol of a state point.
@@ -275,6 +280,8 @@ impl Default for Numerics {
             time_step: None,
             steps_per_contact: 50.0,
             skin: 0.05,
+            max_overlap: 0.05,
+            allow_large_time_step: false,
         }
     }
 }
@@ -480,6 +487,7 @@ impl Config {
             self.numerics.steps_per_contact,
         )?;
         non_negative("numerics.skin", self.numerics.skin)?;
+        positive("numerics.max_overlap", self.numerics.max_overlap)?;
         let t_c = match self.contact_time() {
             Some(t) => t,
             None => {
@@ -491,11 +499,12 @@ impl Config {
         };
         if let Some(dt) = self.numerics.time_step {
             positive("numerics.time_step", dt)?;
-            if dt > t_c / 10.0 {
+            if dt > t_c / 10.0 && !self.numerics.allow_large_time_step {
                 return err(
                     "numerics.time_step",
                     &format!(
-                        "{dt} is above t_c/10 = {:.4e}: contacts would not be resolved",
+                        "{dt} is above t_c/10 = {:.4e}: contacts would not be resolved \
+                         (set numerics.allow_large_time_step = true to run anyway)",
                         t_c / 10.0
                     ),
                 );

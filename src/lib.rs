@@ -36,9 +36,11 @@
 //! ```
 
 pub mod bench;
+pub mod checkpoint;
 pub mod checksum;
 pub mod config;
 pub mod contact;
+pub mod health;
 pub mod history;
 pub mod init;
 pub mod io;

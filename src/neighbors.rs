@@ -163,6 +163,17 @@ impl VerletList {
         })
     }
 
+    /// The positions the list was built from.
+    pub fn reference(&self) -> &[Vec2] {
+        &self.reference
+    }
+
+    /// Restore the state of a list saved with [`VerletList::reference`] (checkpoints).
+    pub fn restore(&mut self, reference: Vec<Vec2>, rebuilds: u64) {
+        self.reference = reference;
+        self.rebuilds = rebuilds;
+    }
+
     /// Record the positions the list was built from.
     pub fn mark_built(&mut self, positions: &[Vec2]) {
         self.reference.clear();

@@ -3,10 +3,12 @@
 
 use crate::checksum::state_checksum;
 use crate::config::Config;
+use crate::health::HealthProblem;
 use crate::order::{fractions, DiskOrder, OrderAnalysis};
 use crate::state::{Disks, World};
 use crate::step::{ForceStats, Stepper};
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// One row of the time series.
@@ -119,6 +121,10 @@ pub trait Observer {
     ) -> std::io::Result<()> {
         Ok(())
     }
+    /// The whole state of the run, to be kept as a checkpoint.
+    fn checkpoint(&mut self, _progress: &RunProgress) -> std::io::Result<()> {
+        Ok(())
+    }
     fn progress(&mut self, _step: u64, _total: u64) {}
 }
 
@@ -135,19 +141,160 @@ fn sample_step(config: &Config, index: u64) -> u64 {
     cycle * spc + j * spc / per
 }
 
-/// Run one state point from `disks` to the end of the protocol.
+/// Everything a run in progress holds: a checkpoint is this, serialised. Resuming from it
+/// continues bit for bit as if the run had never stopped.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunProgress {
+    pub config: Config,
+    pub initial_state: String,
+    pub world: World,
+    /// Positions the Verlet list was last built from, so rebuilds happen at the same steps.
+    pub verlet_reference: Vec<crate::Vec2>,
+    pub neighbor_rebuilds: u64,
+    pub lost_history: usize,
+    /// Force counters of the last step.
+    pub stats: ForceStats,
+    pub extremes: Extremes,
+    /// The time series so far.
+    pub samples: Vec<Sample>,
+    /// Index of the next sample.
+    pub sample_index: u64,
+    pub block_hex: Vec<f64>,
+    pub block_sq: Vec<f64>,
+    /// Wall time spent so far, over every session of the run.
+    pub elapsed_seconds: f64,
+}
+
+/// How a call to [`run`] ended.
+#[derive(Debug)]
+pub enum RunOutcome {
+    Finished(Box<RunSummary>),
+    /// Stopped on request at a step boundary; the progress is what a checkpoint holds.
+    Interrupted(Box<RunProgress>),
+    /// Stopped by a health check; `last_good` is the state at the last sample before it.
+    Unhealthy {
+        problem: HealthProblem,
+        last_good: Box<World>,
+    },
+}
+
+/// When to keep checkpoints and when to stop.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct RunControl<'a> {
+    /// Checkpoint at the end of every this many cycles.
+    pub checkpoint_every: Option<u64>,
+    /// Stop at the next step boundary once this is set (a signal handler sets it).
+    pub stop: Option<&'a AtomicBool>,
+}
+
+impl RunProgress {
+    /// A run about to start from `disks`.
+    pub fn start(config: &Config, disks: Disks, initial_state: &str) -> RunProgress {
+        let mut world = World::new(config, disks);
+        let mut stepper = Stepper::new(config);
+        stepper.prepare(&mut world);
+        let averaged = averaged_cycles(config) as usize;
+        let mut extremes = Extremes::default();
+        extremes.absorb(&stepper.stats);
+        let mut progress = RunProgress {
+            config: config.clone(),
+            initial_state: initial_state.to_owned(),
+            verlet_reference: stepper.verlet.reference().to_vec(),
+            neighbor_rebuilds: stepper.verlet.rebuilds,
+            lost_history: stepper.lost_history,
+            stats: stepper.stats,
+            extremes,
+            samples: Vec::new(),
+            sample_index: 0,
+            block_hex: vec![0.0; averaged],
+            block_sq: vec![0.0; averaged],
+            elapsed_seconds: 0.0,
+            world,
+        };
+        let first = take_sample(
+            config,
+            &progress.world,
+            &stepper.stats,
+            &mut OrderAnalysis::default(),
+        )
+        .0;
+        progress.samples.push(first);
+        progress
+    }
+
+    /// Total steps of the protocol.
+    pub fn total_steps(&self) -> u64 {
+        self.config.protocol.cycles * self.config.steps_per_cycle()
+    }
+
+    pub fn is_finished(&self) -> bool {
+        self.world.step >= self.total_steps()
+    }
+}
+
+fn averaged_cycles(config: &Config) -> u64 {
+    let cycles = config.protocol.cycles;
+    ((config.protocol.average_fraction * cycles as f64).round() as u64).clamp(1, cycles)
+}
+
+fn take_sample(
+    config: &Config,
+    world: &World,
+    stats: &ForceStats,
+    analysis: &mut OrderAnalysis,
+) -> (Sample, Vec<DiskOrder>) {
+    let orders = analysis.analyze(&world.disks.position, &config.order);
+    let f = fractions(&orders);
+    let time = world.time();
+    (
+        Sample {
+            step: world.step,
+            time,
+            cycle: time / config.drive.period,
+            f_hex: f.hexagonal,
+            f_sq: f.square,
+            kinetic_energy: world.disks.kinetic_energy(),
+            rotational_energy: world.disks.rotational_energy(),
+            contacts: stats.contacts,
+            wall_contacts: stats.wall_contacts,
+            bridges: stats.bridges,
+        },
+        orders,
+    )
+}
+
+/// Run one state point from `disks` to the end of the protocol, without checkpoints. An
+/// unhealthy run is an error naming the step, the disk and the likely cause.
 pub fn run_state_point(
     config: &Config,
     disks: Disks,
     initial_state: &str,
     observer: &mut dyn Observer,
 ) -> std::io::Result<RunSummary> {
+    let progress = RunProgress::start(config, disks, initial_state);
+    for sample in &progress.samples {
+        observer.sample(sample)?;
+    }
+    match run(progress, observer, RunControl::default())? {
+        RunOutcome::Finished(summary) => Ok(*summary),
+        RunOutcome::Interrupted(_) => Err(std::io::Error::other("run interrupted")),
+        RunOutcome::Unhealthy { problem, .. } => Err(std::io::Error::other(problem.to_string())),
+    }
+}
+
+/// Continue a run from `progress` (a fresh start or a checkpoint) until the protocol ends, a
+/// stop is requested, or a health check fails. Samples already in `progress` are not
+/// reported again.
+pub fn run(
+    mut p: RunProgress,
+    observer: &mut dyn Observer,
+    control: RunControl,
+) -> std::io::Result<RunOutcome> {
+    let config = p.config.clone();
     let spc = config.steps_per_cycle();
     let cycles = config.protocol.cycles;
     let total = cycles * spc;
-    let averaged_cycles =
-        ((config.protocol.average_fraction * cycles as f64).round() as u64).clamp(1, cycles);
-    let first_averaged_cycle = cycles - averaged_cycles;
+    let first_averaged_cycle = cycles - averaged_cycles(&config);
     let mut snapshot_cycles: Vec<u64> = config
         .output
         .snapshot_cycles
@@ -159,93 +306,112 @@ pub fn run_state_point(
     snapshot_cycles.sort_unstable();
     snapshot_cycles.dedup();
 
-    let mut world = World::new(config, disks);
-    let mut stepper = Stepper::new(config);
-    stepper.prepare(&mut world);
+    let mut world = p.world.clone();
+    let mut stepper = Stepper::new(&config);
+    stepper.resume(
+        &world,
+        std::mem::take(&mut p.verlet_reference),
+        p.neighbor_rebuilds,
+        p.lost_history,
+        p.stats,
+    );
     let mut analysis = OrderAnalysis::default();
-    let mut extremes = Extremes::default();
-    extremes.absorb(&stepper.stats);
-
-    let period = config.drive.period;
-    let take_sample = |world: &World, stats: &ForceStats, analysis: &mut OrderAnalysis| {
-        let orders = analysis.analyze(&world.disks.position, &config.order);
-        let f = fractions(&orders);
-        let time = world.time();
-        (
-            Sample {
-                step: world.step,
-                time,
-                cycle: time / period,
-                f_hex: f.hexagonal,
-                f_sq: f.square,
-                kinetic_energy: world.disks.kinetic_energy(),
-                rotational_energy: world.disks.rotational_energy(),
-                contacts: stats.contacts,
-                wall_contacts: stats.wall_contacts,
-                bridges: stats.bridges,
-            },
-            orders,
-        )
-    };
-
-    let (first, _) = take_sample(&world, &stepper.stats, &mut analysis);
-    observer.sample(&first)?;
-    let mut samples = 1;
-    let mut block_hex = vec![0.0; averaged_cycles as usize];
-    let mut block_sq = vec![0.0; averaged_cycles as usize];
+    let mut last_good = world.clone();
+    let max_overlap = config.numerics.max_overlap;
 
     let progress_every = (spc / 200).max(1);
-    let mut sample_index = 0;
-    let mut next_snapshot = snapshot_cycles.iter().peekable();
+    let start_step = world.step;
+    let mut next_snapshot = snapshot_cycles
+        .iter()
+        .copied()
+        .filter(|&c| c * spc > start_step)
+        .peekable();
     let started = Instant::now();
+    let elapsed_before = p.elapsed_seconds;
+    // The progress as it stands, for a checkpoint or an interruption.
+    let snapshot_progress =
+        |p: &RunProgress, world: &World, stepper: &Stepper, started: Instant| {
+            let mut q = p.clone();
+            q.world = world.clone();
+            q.verlet_reference = stepper.verlet.reference().to_vec();
+            q.neighbor_rebuilds = stepper.verlet.rebuilds;
+            q.lost_history = stepper.lost_history;
+            q.stats = stepper.stats;
+            q.elapsed_seconds = elapsed_before + started.elapsed().as_secs_f64();
+            q
+        };
+    let stop_requested = || control.stop.is_some_and(|s| s.load(Ordering::Relaxed));
+
     while world.step < total {
-        let next_sample = sample_step(config, sample_index);
+        let next_sample = sample_step(&config, p.sample_index);
         let next_progress = (world.step / progress_every + 1) * progress_every;
         let target = next_sample.min(next_progress).min(total);
         while world.step < target {
             stepper.step(&mut world);
-            extremes.absorb(&stepper.stats);
+            if let Some(problem) = crate::health::check(&world, &stepper.stats, max_overlap) {
+                return Ok(RunOutcome::Unhealthy {
+                    problem,
+                    last_good: Box::new(last_good),
+                });
+            }
+            p.extremes.absorb(&stepper.stats);
+            if stop_requested() {
+                break;
+            }
         }
         observer.progress(world.step, total);
         if world.step == next_sample {
-            let (sample, orders) = take_sample(&world, &stepper.stats, &mut analysis);
+            let (sample, orders) = take_sample(&config, &world, &stepper.stats, &mut analysis);
             observer.sample(&sample)?;
-            samples += 1;
-            let cycle = (sample_index / config.protocol.samples_per_cycle) as usize;
+            p.samples.push(sample);
+            let cycle = (p.sample_index / config.protocol.samples_per_cycle) as usize;
             if cycle as u64 >= first_averaged_cycle {
                 let per = config.protocol.samples_per_cycle as f64;
-                block_hex[cycle - first_averaged_cycle as usize] += sample.f_hex / per;
-                block_sq[cycle - first_averaged_cycle as usize] += sample.f_sq / per;
+                p.block_hex[cycle - first_averaged_cycle as usize] += sample.f_hex / per;
+                p.block_sq[cycle - first_averaged_cycle as usize] += sample.f_sq / per;
             }
-            sample_index += 1;
-            if let Some(&&c) = next_snapshot.peek() {
+            p.sample_index += 1;
+            last_good = world.clone();
+            if let Some(&c) = next_snapshot.peek() {
                 if world.step == c * spc {
                     observer.snapshot(c, &world, &orders)?;
                     next_snapshot.next();
                 }
             }
+            let at_cycle_end = world.step.is_multiple_of(spc);
+            if let (Some(every), true) = (control.checkpoint_every, at_cycle_end) {
+                if (world.step / spc).is_multiple_of(every.max(1)) || world.step == total {
+                    observer.checkpoint(&snapshot_progress(&p, &world, &stepper, started))?;
+                }
+            }
+        }
+        if stop_requested() && world.step < total {
+            let q = snapshot_progress(&p, &world, &stepper, started);
+            observer.checkpoint(&q)?;
+            return Ok(RunOutcome::Interrupted(Box::new(q)));
         }
     }
-    let wall = started.elapsed().as_secs_f64();
+    let wall = elapsed_before + started.elapsed().as_secs_f64();
     let particle_steps = total as f64 * world.disks.len() as f64;
-    Ok(RunSummary {
+    let p = snapshot_progress(&p, &world, &stepper, started);
+    Ok(RunOutcome::Finished(Box::new(RunSummary {
         config: config.clone(),
-        initial_state: initial_state.to_owned(),
+        initial_state: p.initial_state.clone(),
         time_step: world.time_step,
         contact_time: config.contact_time().unwrap_or(f64::NAN),
         steps_per_cycle: spc,
         steps: world.step,
         cycles,
-        averaged_cycles,
-        samples,
-        f_hex: Estimate::from_blocks(&block_hex),
-        f_sq: Estimate::from_blocks(&block_sq),
-        extremes,
+        averaged_cycles: averaged_cycles(&config),
+        samples: p.samples.len(),
+        f_hex: Estimate::from_blocks(&p.block_hex),
+        f_sq: Estimate::from_blocks(&p.block_sq),
+        extremes: p.extremes,
         neighbor_rebuilds: stepper.verlet.rebuilds,
         lost_history: stepper.lost_history,
         wall_time_seconds: wall,
         ns_per_particle_step: wall * 1e9 / particle_steps.max(1.0),
         steps_per_second: total as f64 / wall.max(1e-12),
         checksum: state_checksum(&world),
-    })
+    })))
 }

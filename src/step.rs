@@ -18,7 +18,7 @@ use crate::Vec2;
 use std::time::{Duration, Instant};
 
 /// Counters of the last force evaluation.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ForceStats {
     /// Disk pairs in contact (`δ > 0`).
     pub contacts: usize,
@@ -125,6 +125,26 @@ impl Stepper {
         times.pairs += paired - listed;
         times.wall_and_drive += driven - paired;
         times.steps += 1;
+    }
+
+    /// Continue a run from a checkpoint without recomputing anything the world holds: the
+    /// Verlet list's reference positions and counters are restored, so neighbour rebuilds
+    /// happen at the same steps as in the uninterrupted run, and the forces of the last step
+    /// (kept in the world) are used for the next half kick.
+    pub fn resume(
+        &mut self,
+        world: &World,
+        verlet_reference: Vec<Vec2>,
+        rebuilds: u64,
+        lost_history: usize,
+        stats: ForceStats,
+    ) {
+        self.verlet.restore(verlet_reference, rebuilds);
+        self.lost_history = lost_history;
+        self.stats = stats;
+        self.pair_pass
+            .rebuild(&world.pairs.entries, &world.disks, self.pair_laws.reach());
+        self.disk_constants.rebuild(world);
     }
 
     /// Rebuild the neighbour list if some disk has moved more than half the skin.

@@ -6,11 +6,14 @@ use std::fs;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 use swirl::config::Config;
 use swirl::init::{check_inside_container, random_positions};
+use swirl::io::atomic::write_atomic;
 use swirl::io::{picture, xyz};
 use swirl::order::{DiskOrder, OrderAnalysis};
-use swirl::run::{run_state_point, Observer, Sample};
+use swirl::run::{Observer, Sample};
 use swirl::state::{Disks, World};
 
 #[derive(Parser)]
@@ -156,6 +159,14 @@ struct RunArgs {
     /// No progress bar (it is also hidden when stderr is not a terminal).
     #[arg(long, short)]
     quiet: bool,
+    /// Write a checkpoint (DIR/checkpoint.swirl, atomically) at the end of every this many
+    /// cycles. Ctrl-C and SIGTERM always write one before stopping.
+    #[arg(long, value_name = "CYCLES", value_parser = clap::value_parser!(u64).range(1..))]
+    checkpoint_every: Option<u64>,
+    /// Continue the run whose output folder is DIR from its checkpoint; the result is bit for
+    /// bit that of the uninterrupted run.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["init", "out"])]
+    resume: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -228,47 +239,95 @@ fn read_snapshot(path: &Path) -> Result<xyz::SnapshotDisks, String> {
 }
 
 fn run(args: RunArgs) -> Result<(), String> {
-    let mut extra = Vec::new();
-    if let Some(c) = args.cycles {
-        extra.push(format!("protocol.cycles={c}"));
+    use swirl::checkpoint;
+    use swirl::run::{run as continue_run, RunControl, RunOutcome, RunProgress};
+    // Ctrl-C and SIGTERM only raise this flag; the run stops at the next step boundary.
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, Arc::clone(&stop))
+            .map_err(|e| format!("cannot install the signal handler: {e}"))?;
     }
-    let snapshot = args.init.as_deref().map(read_snapshot).transpose()?;
-    if let Some(s) = &snapshot {
-        extra.push(format!("system.disks={}", s.positions.len()));
-    }
-    let config = effective_config(&args.config, &extra)?;
-    let (disks, initial_state) = match snapshot {
-        Some(s) => {
-            let path = args.init.as_ref().expect("snapshot implies --init");
-            check_inside_container(&config, &s.positions)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
-            let mut disks = Disks::at_rest(
-                s.positions,
-                config.system.disk_diameter,
-                config.system.disk_mass,
-            );
-            if let Some(v) = s.velocities {
-                disks.velocity = v;
-            }
-            if let Some(w) = s.spins {
-                disks.spin = w;
-            }
-            (disks, format!("snapshot {}", path.display()))
-        }
-        None => {
-            let positions = random_positions(&config).map_err(|e| format!("initial state: {e}"))?;
-            let disks = Disks::at_rest(
-                positions,
-                config.system.disk_diameter,
-                config.system.disk_mass,
-            );
-            (disks, format!("random (seed {})", config.seed))
-        }
-    };
 
-    fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    fs::write(args.out.join("config.toml"), describe_config(&config))
-        .map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let (progress, out) = if let Some(dir) = &args.resume {
+        let path = dir.join(checkpoint::FILE_NAME);
+        let bytes = fs::read(&path).map_err(|e| {
+            format!(
+                "{}: {e}; --resume needs the output folder of a run started with \
+                 --checkpoint-every (or one stopped by Ctrl-C or SIGTERM)",
+                path.display()
+            )
+        })?;
+        let progress =
+            checkpoint::decode(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        let c = &args.config;
+        if c.config.is_some() || !c.set.is_empty() || c.paper || args.cycles.is_some() {
+            let mut extra = Vec::new();
+            if let Some(n) = args.cycles {
+                extra.push(format!("protocol.cycles={n}"));
+            }
+            let asked = effective_config(c, &extra)?;
+            if let Some(key) = checkpoint::first_difference(&asked, &progress.config) {
+                return Err(format!(
+                    "{}: the checkpoint was written for a different configuration (`{key}` \
+                     differs); resume without --config/--set, or start a new run",
+                    path.display()
+                ));
+            }
+        }
+        (progress, dir.clone())
+    } else {
+        let mut extra = Vec::new();
+        if let Some(c) = args.cycles {
+            extra.push(format!("protocol.cycles={c}"));
+        }
+        let snapshot = args.init.as_deref().map(read_snapshot).transpose()?;
+        if let Some(s) = &snapshot {
+            extra.push(format!("system.disks={}", s.positions.len()));
+        }
+        let config = effective_config(&args.config, &extra)?;
+        let (disks, initial_state) = match snapshot {
+            Some(s) => {
+                let path = args.init.as_ref().expect("snapshot implies --init");
+                check_inside_container(&config, &s.positions)
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                let mut disks = Disks::at_rest(
+                    s.positions,
+                    config.system.disk_diameter,
+                    config.system.disk_mass,
+                );
+                if let Some(v) = s.velocities {
+                    disks.velocity = v;
+                }
+                if let Some(w) = s.spins {
+                    disks.spin = w;
+                }
+                (disks, format!("snapshot {}", path.display()))
+            }
+            None => {
+                let positions =
+                    random_positions(&config).map_err(|e| format!("initial state: {e}"))?;
+                let disks = Disks::at_rest(
+                    positions,
+                    config.system.disk_diameter,
+                    config.system.disk_mass,
+                );
+                (disks, format!("random (seed {})", config.seed))
+            }
+        };
+        (
+            RunProgress::start(&config, disks, &initial_state),
+            args.out.clone(),
+        )
+    };
+    let config = progress.config.clone();
+    let io_err = |e: std::io::Error| format!("{}: {e}", out.display());
+
+    fs::create_dir_all(&out).map_err(io_err)?;
+    write_atomic(
+        &out.join("config.toml"),
+        describe_config(&config).as_bytes(),
+    )
+    .map_err(io_err)?;
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
@@ -281,15 +340,42 @@ fn run(args: RunArgs) -> Result<(), String> {
         );
         bar
     };
-    let mut sink = FileSink::new(&args.out, &config, bar.clone())?;
-    let summary = run_state_point(&config, disks, &initial_state, &mut sink)
-        .map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let mut sink = FileSink::new(&out, &config, bar.clone(), &progress.samples);
+    let control = RunControl {
+        checkpoint_every: args.checkpoint_every,
+        stop: Some(&stop),
+    };
+    let outcome = continue_run(progress, &mut sink, control).map_err(io_err)?;
     bar.finish_and_clear();
-    sink.finish()
-        .map_err(|e| format!("{}: {e}", args.out.display()))?;
+    sink.write_series().map_err(io_err)?;
+    let summary = match outcome {
+        RunOutcome::Finished(summary) => summary,
+        RunOutcome::Interrupted(p) => {
+            return Err(format!(
+                "interrupted at step {} of {} (cycle {:.3}); the checkpoint is in {}; \
+                 continue with: swirl run --resume {}",
+                p.world.step,
+                p.total_steps(),
+                p.world.step as f64 / config.steps_per_cycle() as f64,
+                out.join(checkpoint::FILE_NAME).display(),
+                out.display()
+            ))
+        }
+        RunOutcome::Unhealthy { problem, last_good } => {
+            let orders = OrderAnalysis::default().analyze(&last_good.disks.position, &config.order);
+            let path = out.join("last-good-state.xyz");
+            write_atomic(&path, xyz::write_frame(&last_good, &orders).as_bytes())
+                .map_err(io_err)?;
+            return Err(format!(
+                "the run stopped at {problem}. The last good state (step {}, the last sample \
+                 before) is in {}",
+                last_good.step,
+                path.display()
+            ));
+        }
+    };
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
-    fs::write(args.out.join("summary.json"), json + "\n")
-        .map_err(|e| format!("{}: {e}", args.out.display()))?;
+    write_atomic(&out.join("summary.json"), (json + "\n").as_bytes()).map_err(io_err)?;
 
     let err = |e: Option<f64>| e.map_or("n/a".to_string(), |e| format!("{e:.3}"));
     println!(
@@ -311,72 +397,97 @@ fn run(args: RunArgs) -> Result<(), String> {
         summary.extremes.max_disks_outside
     );
     println!("checksum {}", summary.checksum);
-    println!("wrote {}", args.out.display());
+    println!("wrote {}", out.display());
     Ok(())
 }
 
-/// Writes the time series as it goes and a snapshot (XYZ and PNG) at each snapshot cycle.
+/// Keeps the time series and writes it atomically (at most every two seconds while running,
+/// at every checkpoint and at the end); writes each snapshot (XYZ and PNG) and each
+/// checkpoint atomically.
 struct FileSink {
     dir: PathBuf,
-    series: BufWriter<fs::File>,
+    rows: Vec<String>,
+    last_write: std::time::Instant,
     image_size: u32,
     period: f64,
     steps_per_cycle: u64,
     bar: ProgressBar,
 }
 
+const SERIES_HEADER: &str =
+    "step,time,cycle,f_hex,f_sq,kinetic_energy,rotational_energy,contacts,wall_contacts,bridges";
+
+fn series_row(s: &Sample) -> String {
+    format!(
+        "{},{:.10},{:.6},{:.6},{:.6},{:.10e},{:.10e},{},{},{}",
+        s.step,
+        s.time,
+        s.cycle,
+        s.f_hex,
+        s.f_sq,
+        s.kinetic_energy,
+        s.rotational_energy,
+        s.contacts,
+        s.wall_contacts,
+        s.bridges
+    )
+}
+
 impl FileSink {
-    fn new(dir: &Path, config: &Config, bar: ProgressBar) -> Result<FileSink, String> {
-        let path = dir.join("timeseries.csv");
-        let file = fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut series = BufWriter::new(file);
-        writeln!(
-            series,
-            "step,time,cycle,f_hex,f_sq,kinetic_energy,rotational_energy,contacts,wall_contacts,bridges"
-        )
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-        Ok(FileSink {
+    fn new(dir: &Path, config: &Config, bar: ProgressBar, samples: &[Sample]) -> FileSink {
+        FileSink {
             dir: dir.to_owned(),
-            series,
+            rows: samples.iter().map(series_row).collect(),
+            last_write: std::time::Instant::now(),
             image_size: config.output.image_size,
             period: config.drive.period,
             steps_per_cycle: config.steps_per_cycle(),
             bar,
-        })
+        }
     }
 
-    fn finish(mut self) -> std::io::Result<()> {
-        self.series.flush()
+    fn write_series(&mut self) -> std::io::Result<()> {
+        let mut text = String::with_capacity(100 * (self.rows.len() + 1));
+        text.push_str(SERIES_HEADER);
+        text.push('\n');
+        for row in &self.rows {
+            text.push_str(row);
+            text.push('\n');
+        }
+        self.last_write = std::time::Instant::now();
+        write_atomic(&self.dir.join("timeseries.csv"), text.as_bytes())
     }
 }
 
 impl Observer for FileSink {
     fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
-        writeln!(
-            self.series,
-            "{},{:.10},{:.6},{:.6},{:.6},{:.10e},{:.10e},{},{},{}",
-            s.step,
-            s.time,
-            s.cycle,
-            s.f_hex,
-            s.f_sq,
-            s.kinetic_energy,
-            s.rotational_energy,
-            s.contacts,
-            s.wall_contacts,
-            s.bridges
-        )?;
-        self.series.flush()
+        self.rows.push(series_row(s));
+        if self.last_write.elapsed().as_secs_f64() > 2.0 {
+            self.write_series()?;
+        }
+        Ok(())
     }
 
     fn snapshot(&mut self, cycle: u64, world: &World, orders: &[DiskOrder]) -> std::io::Result<()> {
         let stem = self.dir.join(format!("snapshot-cycle-{cycle:04}"));
-        fs::write(stem.with_extension("xyz"), xyz::write_frame(world, orders))?;
+        write_atomic(
+            &stem.with_extension("xyz"),
+            xyz::write_frame(world, orders).as_bytes(),
+        )?;
         let png =
             picture::render_png(world, orders, self.image_size).map_err(std::io::Error::other)?;
-        fs::write(stem.with_extension("png"), png)
+        write_atomic(&stem.with_extension("png"), &png)
     }
 
+    fn checkpoint(&mut self, progress: &swirl::run::RunProgress) -> std::io::Result<()> {
+        // The series first: a checkpoint never points past the rows on disk.
+        self.rows = progress.samples.iter().map(series_row).collect();
+        self.write_series()?;
+        write_atomic(
+            &self.dir.join(swirl::checkpoint::FILE_NAME),
+            &swirl::checkpoint::encode(progress),
+        )
+    }
     fn progress(&mut self, step: u64, total: u64) {
         if self.bar.is_hidden() {
             return;

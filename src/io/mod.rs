@@ -1,5 +1,6 @@
 //! Reading and writing: extended XYZ snapshots, PNG pictures, the run's summary and series.
 
+pub mod atomic;
 pub mod lammps;
 pub mod picture;
 pub mod xyz;
