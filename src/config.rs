@@ -344,13 +344,51 @@ pub const SYMBOLS: &[(&str, &str)] = &[
 ];
 
 impl Config {
-    /// Parse a TOML document; `origin` names it in error messages.
+    /// Parse a TOML document; `origin` names it in error messages, which read
+    /// `origin:line:column: key: what is wrong` (the position of the offending key or value;
+    /// an unknown key gets the nearest valid name suggested).
     pub fn from_toml(text: &str, origin: &str) -> Result<Config, ConfigError> {
-        let config: Config =
-            toml::from_str(text).map_err(|e| ConfigError(format!("{origin}: {e}")))?;
-        config
-            .validate()
-            .map_err(|e| ConfigError(format!("{origin}: {e}")))?;
+        let user: toml::Table = toml::from_str(text).map_err(|e| {
+            let at = e.span().map_or_else(
+                || origin.to_owned(),
+                |s| {
+                    let (line, column) = line_column(text, s.start);
+                    format!("{origin}:{line}:{column}")
+                },
+            );
+            ConfigError(format!("{at}: TOML syntax: {}", e.message().trim()))
+        })?;
+        // Every value of the file goes onto the defaults one at a time, so a section given
+        // in part keeps the paper's values for the rest, and an error names its key.
+        let mut tree = toml::Value::try_from(Config::default()).expect("a Config converts");
+        let mut leaves = Vec::new();
+        collect_leaves(&user, &mut Vec::new(), &mut leaves);
+        for (path, value) in leaves {
+            let dotted = path.join(".");
+            let at = locate_key(text, &dotted).map_or_else(
+                || origin.to_owned(),
+                |(line, column)| format!("{origin}:{line}:{column}"),
+            );
+            set_path(&mut tree, &path, value).map_err(|e| {
+                let hint = unknown_section_hint(&e);
+                ConfigError(format!("{at}: {dotted}: {e}{hint}"))
+            })?;
+            tree.clone().try_into::<Config>().map_err(|e| {
+                let message = e.message().trim().to_owned();
+                ConfigError(format!("{at}: {dotted}: {message}{}", suggestion(&message)))
+            })?;
+        }
+        let config: Config = tree
+            .try_into()
+            .map_err(|e: toml::de::Error| ConfigError(format!("{origin}: {}", e.message())))?;
+        config.validate().map_err(|e| {
+            // Validation messages start with the dotted key; point at it in the file.
+            let key = e.0.split_once(": ").map_or("", |(k, _)| k);
+            match locate_key(text, key) {
+                Some((line, column)) => ConfigError(format!("{origin}:{line}:{column}: {e}")),
+                None => ConfigError(format!("{origin}: {e}")),
+            }
+        })?;
         Ok(config)
     }
 
@@ -540,6 +578,88 @@ impl Config {
         }
         Ok(())
     }
+}
+
+/// The values of a TOML table with their paths, in document order (arrays are values).
+fn collect_leaves(
+    table: &toml::Table,
+    prefix: &mut Vec<String>,
+    out: &mut Vec<(Vec<String>, toml::Value)>,
+) {
+    for (key, value) in table {
+        prefix.push(key.clone());
+        match value {
+            toml::Value::Table(t) => collect_leaves(t, prefix, out),
+            v => out.push((prefix.clone(), v.clone())),
+        }
+        prefix.pop();
+    }
+}
+
+/// For "no section `x`": the nearest section name.
+fn unknown_section_hint(message: &str) -> String {
+    let Some(name) = message
+        .strip_prefix("no section `")
+        .and_then(|r| r.strip_suffix('`'))
+    else {
+        return String::new();
+    };
+    let sections = [
+        "system",
+        "drive",
+        "particle",
+        "wall",
+        "bottom",
+        "external",
+        "capillary",
+        "contact",
+        "numerics",
+        "protocol",
+        "order",
+        "output",
+    ];
+    let nearest = sections
+        .iter()
+        .min_by_key(|s| strsim::levenshtein(s, name))
+        .expect("not empty");
+    format!("; did you mean `[{nearest}]`?")
+}
+
+/// 1-based line and column of a byte offset.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// Where a dotted key is written in a TOML text, if it is.
+fn locate_key(text: &str, dotted: &str) -> Option<(usize, usize)> {
+    let doc = toml_edit::ImDocument::parse(text).ok()?;
+    let mut parts: Vec<&str> = dotted.split('.').collect();
+    let last = parts.pop()?;
+    let mut table: &dyn toml_edit::TableLike = doc.as_table();
+    for part in parts {
+        table = table.get(part)?.as_table_like()?;
+    }
+    let (key, _) = table.get_key_value(last)?;
+    key.span().map(|s| line_column(text, s.start))
+}
+
+/// For serde's "unknown field `x`, expected one of `a`, `b`": the nearest valid name.
+fn suggestion(message: &str) -> String {
+    let Some(rest) = message.strip_prefix("unknown field `") else {
+        return String::new();
+    };
+    let Some((unknown, expected)) = rest.split_once('`') else {
+        return String::new();
+    };
+    let nearest = expected
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .min_by_key(|c| strsim::levenshtein(c, unknown));
+    nearest.map_or(String::new(), |n| format!("; did you mean `{n}`?"))
 }
 
 /// Map a `--set` key to its dotted path, accepting the paper's symbols.

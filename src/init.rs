@@ -6,6 +6,11 @@ use crate::Vec2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// Jamming limit of random sequential adsorption of equal disks, 0.547 (Feder 1980,
+/// J. Theor. Biol. 87, 237; Hinrichsen, Feder & Jøssang 1986): random insertion cannot
+/// reach a higher filling fraction, so asking for one fails at once.
+pub const RANDOM_INSERTION_LIMIT: f64 = 0.547;
+
 /// Attempts per disk before random insertion gives up.
 pub const ATTEMPTS_PER_DISK: usize = 100_000;
 
@@ -15,6 +20,17 @@ pub const ATTEMPTS_PER_DISK: usize = 100_000;
 /// insertion of equal disks jams near a filling fraction of 0.55, so dense systems must
 /// start from a snapshot (`--init`).
 pub fn random_positions(config: &Config) -> Result<Vec<Vec2>, String> {
+    if config.filling_fraction() > RANDOM_INSERTION_LIMIT {
+        return Err(format!(
+            "filling fraction {:.3} (N = {}, σ = {}, R = {}) is above {RANDOM_INSERTION_LIMIT}, \
+             the most random insertion of disks can reach; use fewer disks, a larger container, \
+             or start from a denser snapshot with --init",
+            config.filling_fraction(),
+            config.system.disks,
+            config.system.disk_diameter,
+            config.system.container_radius
+        ));
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let sigma = config.system.disk_diameter;
     let inner = config.system.container_radius - 0.5 * sigma;

@@ -92,7 +92,7 @@ fn bad_input_is_a_clear_error_not_a_panic() {
             "/no/such/file.xyz",
         ),
         (vec!["analyze", "/no/such/file.xyz"], "/no/such/file.xyz"),
-        (vec!["run", "--set", "N=600"], "could not place"),
+        (vec!["run", "--set", "N=600"], "above 0.547"),
     ] {
         let o = swirl(&args);
         let err = String::from_utf8_lossy(&o.stderr);

@@ -1,0 +1,662 @@
+//! Reliability: every bad input is a clear error (file, line, column, key) and never a
+//! panic; checkpoints restart bit for bit and refuse what they cannot trust; a numerical
+//! blow-up stops the run with a diagnosis; SIGINT, SIGTERM and SIGKILL never lose results.
+//! `reports/reliability.md` tabulates what these tests try.
+
+use proptest::prelude::*;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+use swirl::checkpoint;
+use swirl::config::Config;
+use swirl::init::random_positions;
+use swirl::io::xyz;
+use swirl::run::{run, Observer, RunControl, RunOutcome, RunProgress, Sample};
+use swirl::state::Disks;
+
+fn swirl(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(args)
+        .output()
+        .expect("the swirl binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swirl-rel-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Bad configuration files, by kind: each error names file:line:column and the key.
+#[test]
+fn bad_configuration_files_name_file_line_column_and_key() {
+    let dir = scratch("configs");
+    let cases: &[(&str, &str, &str)] = &[
+        // (file text, expected position, expected words)
+        ("[drive]\nperod = 12\n", ":2:1:", "did you mean `period`"),
+        ("sed = 3\n", ":1:1:", "did you mean `seed`"),
+        ("[drive]\nperiod = \"fast\"\n", ":2:1:", "drive.period"),
+        ("[system]\ndisks = 2.5\n", ":2:1:", "system.disks"),
+        ("[drvie]\nperiod = 3\n", ":2:1:", "did you mean `[drive]`"),
+        (
+            "[particle]\nnormal_stiffness = -1e6\n",
+            ":2:1:",
+            "particle.normal_stiffness",
+        ),
+        ("[system]\ndisk_mass = 0\n", ":2:1:", "system.disk_mass"),
+        ("[wall]\nfriction = -0.1\n", ":2:1:", "wall.friction"),
+        ("[system]\ndisks = 0\n", ":2:1:", "system.disks"),
+        (
+            "[system]\ncontainer_radius = 0.4\n",
+            ":2:1:",
+            "cannot hold a disk",
+        ),
+        ("[drive]\nperiod = 0\n", ":2:1:", "drive.period"),
+        ("[numerics]\ntime_step = 1e-3\n", ":2:1:", "above t_c/10"),
+        (
+            "[particle]\nnormal_damping = -5\n",
+            ":2:1:",
+            "particle.normal_damping",
+        ),
+        ("[bottom]\ndamping = -0.1\n", ":2:1:", "bottom.damping"),
+        (
+            "[protocol]\nsamples_per_cycle = 0\n",
+            ":2:1:",
+            "protocol.samples_per_cycle",
+        ),
+        ("[particle]\nnormal_damping = 1e6\n", ":2:1:", "overdamped"),
+        ("[drive\nperiod = 1\n", ":1:", "TOML"),
+    ];
+    for (k, (text, position, words)) in cases.iter().enumerate() {
+        let path = dir.join(format!("bad-{k}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let o = swirl(&[
+            "run",
+            "--config",
+            path.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{text:?} was accepted");
+        assert!(!err.contains("panicked"), "{text:?}: {err}");
+        assert!(
+            err.contains(&format!("{}{position}", path.display())),
+            "{text:?}: no position {position}: {err}"
+        );
+        assert!(err.contains(words), "{text:?}: no `{words}`: {err}");
+    }
+    // An explicit large time step is accepted when asked for.
+    let path = dir.join("allowed.toml");
+    std::fs::write(
+        &path,
+        "[numerics]\ntime_step = 1e-3\nallow_large_time_step = true\n",
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(Config::from_toml(&text, "allowed.toml").is_ok());
+}
+
+#[test]
+fn bad_set_overrides_get_the_same_checks() {
+    for (item, words) in [
+        ("drive.perod=3", "did you mean `drive.period`"),
+        ("A=-1", "drive.amplitude"),
+        ("N=0", "system.disks"),
+        ("P=fast", "drive.period"),
+        ("numerics.time_step=0.01", "above t_c/10"),
+        ("particle.friction=-1", "particle.friction"),
+        ("novalue", "expected key=value"),
+    ] {
+        let o = swirl(&["config", "--set", item]);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{item} accepted");
+        assert!(err.contains(words), "{item}: {err}");
+        assert!(!err.contains("panicked"), "{item}: {err}");
+    }
+    // A filling fraction random insertion cannot reach fails at once, with the reason.
+    let o = swirl(&[
+        "run",
+        "--set",
+        "N=600",
+        "--out",
+        scratch("dense").to_str().unwrap(),
+    ]);
+    assert!(stderr(&o).contains("above 0.547"), "{}", stderr(&o));
+}
+
+fn valid_config_text() -> String {
+    Config::default().to_toml()
+}
+
+fn valid_xyz_text() -> String {
+    let config = Config::default();
+    let disks = Disks::at_rest(random_positions(&config).unwrap(), 1.0, 1.0);
+    let world = swirl::state::World::new(&config, disks);
+    let orders =
+        swirl::order::OrderAnalysis::default().analyze(&world.disks.position, &config.order);
+    xyz::write_frame(&world, &orders)
+}
+
+/// Mutations of a valid text: delete, insert or replace a run of characters.
+fn mutate(text: &str, edits: &[(usize, u8, String)]) -> String {
+    let mut chars: Vec<char> = text.chars().collect();
+    for (at, kind, piece) in edits {
+        if chars.is_empty() {
+            break;
+        }
+        let at = at % chars.len();
+        match kind % 3 {
+            0 => {
+                let end = (at + piece.len().max(1)).min(chars.len());
+                chars.drain(at..end);
+            }
+            1 => {
+                for (k, c) in piece.chars().enumerate() {
+                    chars.insert(at + k, c);
+                }
+            }
+            _ => {
+                for (k, c) in piece.chars().enumerate() {
+                    if at + k < chars.len() {
+                        chars[at + k] = c;
+                    }
+                }
+            }
+        }
+    }
+    chars.into_iter().collect()
+}
+
+fn edits() -> impl Strategy<Value = Vec<(usize, u8, String)>> {
+    prop::collection::vec(
+        (
+            any::<usize>(),
+            any::<u8>(),
+            prop_oneof![
+                "[ -~]{0,6}",
+                Just("=".to_string()),
+                Just("\n".to_string()),
+                Just("[".to_string()),
+                Just("\"".to_string()),
+                Just("-1e309".to_string()),
+                Just("nan".to_string()),
+                Just("1e-30".to_string()),
+                Just("99999999999999999999".to_string()),
+                "\\PC{0,3}",
+            ],
+        ),
+        1..6,
+    )
+}
+
+fn no_panic<T>(f: impl FnOnce() -> T + std::panic::UnwindSafe) -> bool {
+    std::panic::catch_unwind(f).is_ok()
+}
+
+/// Number of generated inputs per fuzz test (reports/reliability.md adds them up).
+const FUZZ_CASES: u32 = 3000;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(FUZZ_CASES))]
+
+    #[test]
+    fn fuzzed_configuration_files_never_panic(e in edits()) {
+        let text = mutate(&valid_config_text(), &e);
+        let ok = no_panic(|| {
+            if let Ok(c) = Config::from_toml(&text, "fuzz.toml") {
+                // What validates must also be placeable or refused cleanly.
+                if c.system.disks <= 2000 {
+                    let _ = random_positions(&c).map(|p| p.len());
+                }
+                let _ = (c.time_step(), c.steps_per_cycle());
+            } else if let Err(err) = Config::from_toml(&text, "fuzz.toml") {
+                assert!(err.to_string().starts_with("fuzz.toml"));
+            }
+        });
+        prop_assert!(ok, "panic on {text:?}");
+    }
+
+    #[test]
+    fn fuzzed_set_overrides_never_panic(
+        key in prop_oneof![
+            Just("A".to_string()), Just("P".to_string()), Just("N".to_string()),
+            Just("drive.period".to_string()), Just("numerics.time_step".to_string()),
+            Just("output.snapshot_cycles".to_string()), Just("contact.normal_law".to_string()),
+            "[a-z_.]{0,20}", "\\PC{0,8}",
+        ],
+        value in prop_oneof![
+            "[ -~]{0,12}", "-?[0-9]{1,25}(\\.[0-9]{0,5})?(e-?[0-9]{1,3})?",
+            Just("nan".to_string()), Just("inf".to_string()), Just("[1, -5]".to_string()),
+            Just("{a = 1}".to_string()), "\\PC{0,6}",
+        ],
+        sep in prop_oneof![Just("="), Just(""), Just("=="), Just(" = ")],
+    ) {
+        let item = format!("{key}{sep}{value}");
+        let ok = no_panic(|| {
+            let _ = Config::default().with_overrides(std::slice::from_ref(&item)).map(|c| c.steps_per_cycle());
+        });
+        prop_assert!(ok, "panic on --set {item:?}");
+    }
+
+    #[test]
+    fn fuzzed_xyz_snapshots_never_panic_and_errors_have_a_line(e in edits()) {
+        let text = mutate(&valid_xyz_text(), &e);
+        let read = || xyz::read_frame(&text).map(|s| s.positions.len()).map_err(|e| e.line);
+        let ok = no_panic(read);
+        let result = ok.then(read);
+        prop_assert!(ok, "panic on an XYZ mutation");
+        if let Some(Err(line)) = result {
+            prop_assert!(line >= 1 && line <= text.lines().count().max(1) + 1, "line {line}");
+        }
+    }
+}
+
+/// Raises the stop flag at a chosen sample, as a signal handler would.
+struct StopAt<'a> {
+    samples: usize,
+    at: usize,
+    flag: &'a AtomicBool,
+}
+
+impl Observer for StopAt<'_> {
+    fn sample(&mut self, _s: &Sample) -> std::io::Result<()> {
+        self.samples += 1;
+        if self.samples == self.at {
+            self.flag.store(true, Ordering::Relaxed);
+        }
+        Ok(())
+    }
+}
+
+fn short_config() -> Config {
+    Config::default()
+        .with_overrides(&[
+            "P=10".into(),
+            "cycles=2".into(),
+            "protocol.samples_per_cycle=7".into(),
+        ])
+        .unwrap()
+}
+
+fn finish(progress: RunProgress) -> swirl::run::RunSummary {
+    match run(progress, &mut swirl::run::Silent, RunControl::default()).unwrap() {
+        RunOutcome::Finished(s) => *s,
+        other => panic!("did not finish: {other:?}"),
+    }
+}
+
+#[test]
+fn stopped_and_resumed_run_ends_with_the_uninterrupted_checksum() {
+    let config = short_config();
+    let disks = || Disks::at_rest(random_positions(&config).unwrap(), 1.0, 1.0);
+    let straight = finish(RunProgress::start(&config, disks(), "random"));
+    // Stop at several places (mid-cycle and at a cycle end), through a checkpoint file's bytes.
+    for at in [1, 3, 7, 10] {
+        let flag = AtomicBool::new(false);
+        let mut observer = StopAt {
+            samples: 0,
+            at,
+            flag: &flag,
+        };
+        let control = RunControl {
+            checkpoint_every: None,
+            stop: Some(&flag),
+        };
+        let outcome = run(
+            RunProgress::start(&config, disks(), "random"),
+            &mut observer,
+            control,
+        )
+        .unwrap();
+        let RunOutcome::Interrupted(progress) = outcome else {
+            panic!("not interrupted at {at}")
+        };
+        let restored = checkpoint::decode(&checkpoint::encode(&progress)).unwrap();
+        assert_eq!(
+            restored, *progress,
+            "the checkpoint round trip changes nothing"
+        );
+        let resumed = finish(restored);
+        assert_eq!(
+            resumed.checksum, straight.checksum,
+            "stopped at sample {at}"
+        );
+        assert_eq!(resumed.f_hex, straight.f_hex);
+        assert_eq!(resumed.neighbor_rebuilds, straight.neighbor_rebuilds);
+        assert_eq!(resumed.extremes, straight.extremes);
+    }
+}
+
+#[test]
+fn damaged_or_foreign_checkpoints_are_refused_with_a_reason() {
+    let config = short_config();
+    let progress = RunProgress::start(
+        &config,
+        Disks::at_rest(random_positions(&config).unwrap(), 1.0, 1.0),
+        "r",
+    );
+    let good = checkpoint::encode(&progress);
+    let mut flipped = good.clone();
+    let k = flipped.len() / 2;
+    flipped[k] ^= 0x01;
+    let truncated = &good[..good.len() * 2 / 3];
+    let header_end = good.iter().position(|&b| b == b'\n').unwrap();
+    let mut other_version = b"swirl-checkpoint-v1 swirl=0.0.1 sha256=00".to_vec();
+    other_version.extend_from_slice(&good[header_end..]);
+    for (bytes, words) in [
+        (&flipped[..], "corrupted"),
+        (truncated, "corrupted"),
+        (&other_version[..], "swirl 0.0.1"),
+        (&b"{\"json\": 1}"[..], "not a swirl checkpoint"),
+        (&b""[..], "not a swirl checkpoint"),
+    ] {
+        let err = checkpoint::decode(bytes).unwrap_err();
+        assert!(err.contains(words), "{err}");
+    }
+}
+
+fn wait_for(child: &mut std::process::Child, limit: Duration) -> Option<std::process::ExitStatus> {
+    let start = std::time::Instant::now();
+    while start.elapsed() < limit {
+        if let Some(status) = child.try_wait().unwrap() {
+            return Some(status);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    None
+}
+
+fn run_args(out: &Path) -> Vec<String> {
+    [
+        "run",
+        "--set",
+        "P=10",
+        "--cycles",
+        "4",
+        "--checkpoint-every",
+        "1",
+        "--quiet",
+        "--out",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain([out.display().to_string()])
+    .collect()
+}
+
+fn checksum_of(stdout: &[u8]) -> String {
+    String::from_utf8_lossy(stdout)
+        .lines()
+        .find_map(|l| l.strip_prefix("checksum ").map(str::to_owned))
+        .expect("a checksum line")
+}
+
+/// Every file a run leaves behind is complete and readable.
+fn check_files_complete(dir: &Path) {
+    for entry in std::fs::read_dir(dir).unwrap().flatten() {
+        let path = entry.path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if name.ends_with(".partial") {
+            continue; // a write the kill interrupted; never read, removed by the next run
+        }
+        let bytes = std::fs::read(&path).unwrap();
+        match path.extension().and_then(|e| e.to_str()) {
+            Some("json") => {
+                serde_json::from_slice::<serde_json::Value>(&bytes)
+                    .unwrap_or_else(|e| panic!("{name}: {e}"));
+            }
+            Some("csv") => {
+                let text = String::from_utf8(bytes).unwrap();
+                assert!(text.ends_with('\n'), "{name} ends mid-line");
+                for line in text.lines() {
+                    assert_eq!(line.split(',').count(), 10, "{name}: {line}");
+                }
+            }
+            Some("xyz") => {
+                let text = String::from_utf8(bytes).unwrap();
+                assert_eq!(
+                    xyz::read_frame(&text).unwrap().positions.len(),
+                    250,
+                    "{name}"
+                );
+            }
+            Some("png") => {
+                assert!(tiny_skia::Pixmap::decode_png(&bytes).is_ok(), "{name}");
+            }
+            Some("swirl") => {
+                checkpoint::decode(&bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
+            }
+            Some("toml") => {
+                let text = String::from_utf8(bytes).unwrap();
+                Config::from_toml(&text, &name).unwrap();
+            }
+            _ => panic!("unexpected file {name}"),
+        }
+    }
+}
+
+#[test]
+fn sigterm_stops_with_a_checkpoint_and_the_resumed_run_matches() {
+    let straight_dir = scratch("term-straight");
+    let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(run_args(&straight_dir))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let straight = checksum_of(&o.stdout);
+
+    let dir = scratch("term");
+    let child = Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(run_args(&dir))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    unsafe_kill(child.id(), "TERM");
+    let o = child.wait_with_output().unwrap();
+    assert!(!o.status.success(), "the run ended before SIGTERM arrived");
+    let err = stderr(&o);
+    assert!(err.contains("continue with: swirl run --resume"), "{err}");
+    check_files_complete(&dir);
+    let o = swirl(&["run", "--resume", dir.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(checksum_of(&o.stdout), straight);
+    assert_eq!(
+        std::fs::read(dir.join("timeseries.csv")).unwrap(),
+        std::fs::read(straight_dir.join("timeseries.csv")).unwrap()
+    );
+}
+
+/// Send a signal by name with the `kill` command (no unsafe libc call in the tests).
+fn unsafe_kill(pid: u32, signal: &str) {
+    let status = Command::new("kill")
+        .args([format!("-{signal}"), pid.to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+/// Number of SIGKILLs the test below sends (reports/reliability.md).
+const KILLS: usize = 5;
+
+#[test]
+fn sigkill_at_random_moments_loses_nothing() {
+    let straight_dir = scratch("kill-straight");
+    let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(run_args(&straight_dir))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let straight = checksum_of(&o.stdout);
+
+    let dir = scratch("kill");
+    // Kill moments from a fixed seed, spread over the run (about 2-3 s on 2 cores).
+    let mut state: u64 = 0x5eed;
+    let mut delays = Vec::new();
+    for _ in 0..KILLS {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        delays.push(150 + (state >> 33) % 900);
+    }
+    let mut kills = 0;
+    let mut finished = None;
+    for delay in delays {
+        let resume = dir.join(checkpoint::FILE_NAME).exists();
+        let args: Vec<String> = if resume {
+            vec![
+                "run".into(),
+                "--resume".into(),
+                dir.display().to_string(),
+                "--quiet".into(),
+            ]
+        } else {
+            run_args(&dir)
+        };
+        let mut child = Command::new(env!("CARGO_BIN_EXE_swirl"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        match wait_for(&mut child, Duration::from_millis(delay)) {
+            Some(_) => {
+                finished = Some(child.wait_with_output().unwrap());
+                break;
+            }
+            None => {
+                child.kill().unwrap(); // SIGKILL
+                child.wait().unwrap();
+                kills += 1;
+                check_files_complete(&dir);
+            }
+        }
+    }
+    assert!(
+        kills >= 3,
+        "only {kills} kills landed before the run finished"
+    );
+    let o = match finished {
+        Some(o) => o,
+        None => {
+            let resume = dir.join(checkpoint::FILE_NAME).exists();
+            let args: Vec<String> = if resume {
+                vec![
+                    "run".into(),
+                    "--resume".into(),
+                    dir.display().to_string(),
+                    "--quiet".into(),
+                ]
+            } else {
+                run_args(&dir)
+            };
+            Command::new(env!("CARGO_BIN_EXE_swirl"))
+                .args(&args)
+                .output()
+                .unwrap()
+        }
+    };
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(checksum_of(&o.stdout), straight, "after {kills} kills");
+    check_files_complete(&dir);
+    for name in [
+        "timeseries.csv",
+        "snapshot-cycle-0001.xyz",
+        "snapshot-cycle-0004.xyz",
+    ] {
+        assert_eq!(
+            std::fs::read(dir.join(name)).unwrap(),
+            std::fs::read(straight_dir.join(name)).unwrap(),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn a_blow_up_stops_the_run_with_step_disk_and_cause_and_keeps_the_last_good_state() {
+    for (sets, words) in [
+        // Soft contacts under violent driving: overlaps beyond 5 % of a diameter.
+        (
+            vec![
+                "P=10",
+                "particle.normal_stiffness=2000",
+                "wall.normal_stiffness=2000",
+            ],
+            "overlap",
+        ),
+        // A time step far above t_c/10, allowed on purpose: the integration explodes.
+        (
+            vec![
+                "P=10",
+                "numerics.time_step=0.004",
+                "numerics.allow_large_time_step=true",
+            ],
+            "disk",
+        ),
+    ] {
+        let dir = scratch("blowup");
+        let mut args = vec![
+            "run",
+            "--cycles",
+            "2",
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        for s in &sets {
+            args.extend(["--set", s]);
+        }
+        let o = swirl(&args);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{sets:?} ran to the end");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(
+            err.contains("step ") && err.contains("disk ") && err.contains(words),
+            "{err}"
+        );
+        assert!(
+            err.contains("time step") || err.contains("stiffness"),
+            "no cause: {err}"
+        );
+        let last = std::fs::read_to_string(dir.join("last-good-state.xyz")).unwrap();
+        assert_eq!(xyz::read_frame(&last).unwrap().positions.len(), 250);
+    }
+}
+
+#[test]
+fn resume_refuses_another_configuration() {
+    let dir = scratch("refuse");
+    let o = swirl(&[
+        "run",
+        "--set",
+        "P=10",
+        "--cycles",
+        "1",
+        "--checkpoint-every",
+        "1",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = swirl(&["run", "--resume", dir.to_str().unwrap(), "--set", "P=12"]);
+    assert!(
+        stderr(&o).contains("`drive.period` differs"),
+        "{}",
+        stderr(&o)
+    );
+    let o = swirl(&["run", "--resume", scratch("empty").to_str().unwrap()]);
+    assert!(
+        stderr(&o).contains("--resume needs the output folder"),
+        "{}",
+        stderr(&o)
+    );
+}
