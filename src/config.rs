@@ -572,6 +572,14 @@ impl Config {
             );
         }
         positive("order.cutoff", self.order.cutoff)?;
+        for (key, q) in [
+            ("order.hexagonal_q6", self.order.hexagonal_q6),
+            ("order.square_q6", self.order.square_q6),
+        ] {
+            if !(q > 0.0 && q <= 1.0) {
+                return err(key, &format!("q6 lies in (0, 1], got {q}"));
+            }
+        }
         non_negative("order.window", self.order.window)?;
         if self.output.image_size < 16 || self.output.image_size > 8192 {
             return err("output.image_size", "must lie between 16 and 8192 pixels");

@@ -443,7 +443,7 @@ fn check_files_complete(dir: &Path) {
 }
 
 #[test]
-fn sigterm_stops_with_a_checkpoint_and_the_resumed_run_matches() {
+fn sigint_and_sigterm_stop_with_a_checkpoint_and_the_resumed_run_matches() {
     let straight_dir = scratch("term-straight");
     let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
         .args(run_args(&straight_dir))
@@ -452,31 +452,36 @@ fn sigterm_stops_with_a_checkpoint_and_the_resumed_run_matches() {
     assert!(o.status.success(), "{}", stderr(&o));
     let straight = checksum_of(&o.stdout);
 
-    let dir = scratch("term");
-    let child = Command::new(env!("CARGO_BIN_EXE_swirl"))
-        .args(run_args(&dir))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(700));
-    unsafe_kill(child.id(), "TERM");
-    let o = child.wait_with_output().unwrap();
-    assert!(!o.status.success(), "the run ended before SIGTERM arrived");
-    let err = stderr(&o);
-    assert!(err.contains("continue with: swirl run --resume"), "{err}");
-    check_files_complete(&dir);
-    let o = swirl(&["run", "--resume", dir.to_str().unwrap(), "--quiet"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(checksum_of(&o.stdout), straight);
-    assert_eq!(
-        std::fs::read(dir.join("timeseries.csv")).unwrap(),
-        std::fs::read(straight_dir.join("timeseries.csv")).unwrap()
-    );
+    for signal in ["INT", "TERM"] {
+        let dir = scratch(&format!("signal-{signal}"));
+        let child = Command::new(env!("CARGO_BIN_EXE_swirl"))
+            .args(run_args(&dir))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(700));
+        send_signal(child.id(), signal);
+        let o = child.wait_with_output().unwrap();
+        assert!(
+            !o.status.success(),
+            "the run ended before SIG{signal} arrived"
+        );
+        let err = stderr(&o);
+        assert!(err.contains("continue with: swirl run --resume"), "{err}");
+        check_files_complete(&dir);
+        let o = swirl(&["run", "--resume", dir.to_str().unwrap(), "--quiet"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert_eq!(checksum_of(&o.stdout), straight, "SIG{signal}");
+        assert_eq!(
+            std::fs::read(dir.join("timeseries.csv")).unwrap(),
+            std::fs::read(straight_dir.join("timeseries.csv")).unwrap()
+        );
+    }
 }
 
 /// Send a signal by name with the `kill` command (no unsafe libc call in the tests).
-fn unsafe_kill(pid: u32, signal: &str) {
+fn send_signal(pid: u32, signal: &str) {
     let status = Command::new("kill")
         .args([format!("-{signal}"), pid.to_string()])
         .status()
@@ -544,6 +549,7 @@ fn sigkill_at_random_moments_loses_nothing() {
         kills >= 3,
         "only {kills} kills landed before the run finished"
     );
+    eprintln!("SIGKILL test: {kills} kills landed, every file complete after each");
     let o = match finished {
         Some(o) => o,
         None => {
