@@ -42,9 +42,9 @@ fn random_start_is_inside_the_container_without_overlaps() {
 #[test]
 fn an_unplaceable_configuration_fails_with_a_message() {
     let mut config = Config::default();
-    config.system.disks = 480; // filling fraction 0.80, beyond random insertion
+    config.system.disks = 480; // filling fraction 0.80, beyond random insertion (0.547)
     let e = random_positions(&config).unwrap_err();
-    assert!(e.contains("could not place") && e.contains("--init"), "{e}");
+    assert!(e.contains("above 0.547") && e.contains("--init"), "{e}");
 }
 
 #[test]
