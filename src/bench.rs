@@ -153,7 +153,6 @@ pub fn sweep_bench(
 ) -> Result<SweepReport, String> {
     use crate::checksum::state_checksum;
     use crate::init::random_positions;
-    use crate::state::Disks;
     let configs: Vec<crate::config::Config> = (0..points)
         .map(|k| {
             let mut c = config.clone();
@@ -166,10 +165,7 @@ pub fn sweep_bench(
     }
     let job = |c: &crate::config::Config| {
         let positions = random_positions(c).expect("checked above");
-        let disks = Disks::at_rest(positions, c.system.disk_diameter, c.system.disk_mass);
-        let mut world = World::new(c, disks);
-        let mut stepper = Stepper::new(c);
-        stepper.prepare(&mut world);
+        let (mut world, mut stepper) = crate::init::prepared_at_rest(c, positions);
         for _ in 0..steps {
             stepper.step(&mut world);
         }

@@ -1,7 +1,8 @@
 //! Initial states: random non-overlapping placement from the seed.
 
 use crate::config::Config;
-use crate::state::Container;
+use crate::state::{Container, Disks, World};
+use crate::step::Stepper;
 use crate::Vec2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -91,4 +92,18 @@ pub fn check_inside_container(config: &Config, positions: &[Vec2]) -> Result<(),
         }
     }
     Ok(())
+}
+
+/// The configured disks at rest at `positions`, in a world with its stepper prepared (the
+/// neighbour list built and the initial forces computed), ready to step.
+pub fn prepared_at_rest(config: &Config, positions: Vec<Vec2>) -> (World, Stepper) {
+    let disks = Disks::at_rest(
+        positions,
+        config.system.disk_diameter,
+        config.system.disk_mass,
+    );
+    let mut world = World::new(config, disks);
+    let mut stepper = Stepper::new(config);
+    stepper.prepare(&mut world);
+    (world, stepper)
 }

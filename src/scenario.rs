@@ -16,8 +16,8 @@
 //!   the pair law sets the cost.
 
 use crate::config::Config;
-use crate::init::random_positions;
-use crate::state::{Disks, World};
+use crate::init::{prepared_at_rest, random_positions};
+use crate::state::World;
 use crate::step::Stepper;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -92,14 +92,7 @@ impl Scenario {
         let config = self.config();
         let positions =
             random_positions(&config).expect("the default 250 disks can always be placed");
-        let disks = Disks::at_rest(
-            positions,
-            config.system.disk_diameter,
-            config.system.disk_mass,
-        );
-        let mut world = World::new(&config, disks);
-        let mut stepper = Stepper::new(&config);
-        stepper.prepare(&mut world);
+        let (mut world, mut stepper) = prepared_at_rest(&config, positions);
         for _ in 0..self.preparation_steps() {
             stepper.step(&mut world);
         }

@@ -788,7 +788,6 @@ fn collide(args: CollideArgs) -> Result<(), String> {
 
 fn bench(args: BenchArgs) -> Result<(), String> {
     use swirl::scenario::Scenario;
-    use swirl::step::Stepper;
     if let Some(points) = args.sweep {
         if points == 0 {
             return Err("--sweep needs at least one state point".into());
@@ -800,14 +799,7 @@ fn bench(args: BenchArgs) -> Result<(), String> {
         };
         let config = effective_config(&args.config, &[])?;
         let report = swirl::bench::sweep_bench(&config, points, args.steps, threads)?;
-        if args.json {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&report).expect("report serialises")
-            );
-        } else {
-            print!("{}", report.table());
-        }
+        print_report(args.json, &report, report.table());
         return Ok(());
     }
     let (system, world, stepper) = if let Some(name) = &args.scenario {
@@ -848,14 +840,7 @@ fn bench(args: BenchArgs) -> Result<(), String> {
                 "default".to_owned(),
             ),
         };
-        let disks = Disks::at_rest(
-            positions,
-            config.system.disk_diameter,
-            config.system.disk_mass,
-        );
-        let mut world = World::new(&config, disks);
-        let mut stepper = Stepper::new(&config);
-        stepper.prepare(&mut world);
+        let (world, stepper) = swirl::init::prepared_at_rest(&config, positions);
         (system, world, stepper)
     };
     if let Some(path) = &args.lammps_data {
@@ -864,13 +849,18 @@ fn bench(args: BenchArgs) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", path.display()))?;
     }
     let report = swirl::bench::bench(&system, &world, &stepper, args.steps);
-    if args.json {
+    print_report(args.json, &report, report.table());
+    Ok(())
+}
+
+/// A report as pretty JSON or as its table.
+fn print_report(json: bool, report: &impl serde::Serialize, table: String) {
+    if json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&report).expect("report serialises")
+            serde_json::to_string_pretty(report).expect("reports serialise")
         );
     } else {
-        print!("{}", report.table());
+        print!("{table}");
     }
-    Ok(())
 }
