@@ -22,13 +22,5 @@ pub fn still_container(config: &mut Config, positions: Vec<Vec2>) -> (World, Ste
 /// The default state point from its random start, ready to step.
 pub fn default_start(config: &Config) -> (World, Stepper) {
     let positions = random_positions(config).expect("the default state point can be placed");
-    let disks = Disks::at_rest(
-        positions,
-        config.system.disk_diameter,
-        config.system.disk_mass,
-    );
-    let mut world = World::new(config, disks);
-    let mut stepper = Stepper::new(config);
-    stepper.prepare(&mut world);
-    (world, stepper)
+    swirl::init::prepared_at_rest(config, positions)
 }
