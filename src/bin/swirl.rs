@@ -48,6 +48,35 @@ enum Command {
     /// per disk and the time split between neighbour search, pair forces, wall and
     /// integration.
     Bench(BenchArgs),
+    /// Run every combination of --vary values (and --seeds) as its own state point, on all
+    /// cores; finished points are kept, so rerunning the same command after a crash or
+    /// Ctrl-C only runs what is missing. Writes DIR/points/<point>/ and DIR/sweep.json.
+    Sweep(SweepArgs),
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// A parameter and its values, `--vary A=5,7,9.5` (keys as for --set); repeat it for
+    /// more parameters.
+    #[arg(long, value_name = "KEY=V1,V2,...")]
+    vary: Vec<String>,
+    /// Seeds run at every point, `--seeds 1,2,3` (default: the configured seed).
+    #[arg(long, value_delimiter = ',')]
+    seeds: Vec<u64>,
+    /// Number of drive cycles of every point.
+    #[arg(long)]
+    cycles: Option<u64>,
+    /// Output folder (created if needed).
+    #[arg(long, short, default_value = "sweep")]
+    out: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
+    /// Checkpoint every point at the end of every this many cycles.
+    #[arg(long, value_name = "CYCLES", value_parser = clap::value_parser!(u64).range(1..))]
+    checkpoint_every: Option<u64>,
 }
 
 #[derive(Args)]
@@ -192,6 +221,7 @@ fn main() -> ExitCode {
         Command::Validate(args) => validate(args),
         Command::Collide(args) => collide(args),
         Command::Bench(args) => bench(args),
+        Command::Sweep(args) => sweep(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -240,7 +270,7 @@ fn read_snapshot(path: &Path) -> Result<xyz::SnapshotDisks, String> {
 
 fn run(args: RunArgs) -> Result<(), String> {
     use swirl::checkpoint;
-    use swirl::run::{run as continue_run, RunControl, RunOutcome, RunProgress};
+    use swirl::run::RunProgress;
     // Ctrl-C and SIGTERM only raise this flag; the run stops at the next step boundary.
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
@@ -319,63 +349,14 @@ fn run(args: RunArgs) -> Result<(), String> {
             args.out.clone(),
         )
     };
-    let config = progress.config.clone();
-    let io_err = |e: std::io::Error| format!("{}: {e}", out.display());
-
-    fs::create_dir_all(&out).map_err(io_err)?;
-    write_atomic(
-        &out.join("config.toml"),
-        describe_config(&config).as_bytes(),
-    )
-    .map_err(io_err)?;
-    let bar = if args.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{bar:30} cycle {msg} | elapsed {elapsed_precise} | ETA {eta_precise}",
-            )
-            .expect("valid template"),
-        );
-        bar
-    };
-    let mut sink = FileSink::new(&out, &config, bar.clone(), &progress.samples);
-    let control = RunControl {
-        checkpoint_every: args.checkpoint_every,
-        stop: Some(&stop),
-    };
-    let outcome = continue_run(progress, &mut sink, control).map_err(io_err)?;
-    bar.finish_and_clear();
-    sink.write_series().map_err(io_err)?;
-    let summary = match outcome {
-        RunOutcome::Finished(summary) => summary,
-        RunOutcome::Interrupted(p) => {
-            return Err(format!(
-                "interrupted at step {} of {} (cycle {:.3}); the checkpoint is in {}; \
-                 continue with: swirl run --resume {}",
-                p.world.step,
-                p.total_steps(),
-                p.world.step as f64 / config.steps_per_cycle() as f64,
-                out.join(checkpoint::FILE_NAME).display(),
-                out.display()
-            ))
-        }
-        RunOutcome::Unhealthy { problem, last_good } => {
-            let orders = OrderAnalysis::default().analyze(&last_good.disks.position, &config.order);
-            let path = out.join("last-good-state.xyz");
-            write_atomic(&path, xyz::write_frame(&last_good, &orders).as_bytes())
-                .map_err(io_err)?;
-            return Err(format!(
-                "the run stopped at {problem}. The last good state (step {}, the last sample \
-                 before) is in {}",
-                last_good.step,
-                path.display()
-            ));
-        }
-    };
-    let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
-    write_atomic(&out.join("summary.json"), (json + "\n").as_bytes()).map_err(io_err)?;
+    let summary = run_in_folder(
+        progress,
+        &out,
+        args.quiet,
+        args.checkpoint_every,
+        &stop,
+        &format!("swirl run --resume {}", out.display()),
+    )?;
 
     let err = |e: Option<f64>| e.map_or("n/a".to_string(), |e| format!("{e:.3}"));
     println!(
@@ -399,6 +380,78 @@ fn run(args: RunArgs) -> Result<(), String> {
     println!("checksum {}", summary.checksum);
     println!("wrote {}", out.display());
     Ok(())
+}
+
+/// Run or continue `progress` with its outputs in `out`: config.toml, the time series,
+/// snapshots, checkpoints and summary.json, each written atomically. An interruption or a
+/// failed health check is an error that says what happened and how to go on.
+fn run_in_folder(
+    progress: swirl::run::RunProgress,
+    out: &Path,
+    quiet: bool,
+    checkpoint_every: Option<u64>,
+    stop: &AtomicBool,
+    resume_hint: &str,
+) -> Result<swirl::run::RunSummary, String> {
+    use swirl::checkpoint;
+    use swirl::run::{run as continue_run, RunControl, RunOutcome};
+    let config = progress.config.clone();
+    let io_err = |e: std::io::Error| format!("{}: {e}", out.display());
+
+    fs::create_dir_all(out).map_err(io_err)?;
+    write_atomic(
+        &out.join("config.toml"),
+        describe_config(&config).as_bytes(),
+    )
+    .map_err(io_err)?;
+    let bar = if quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{bar:30} cycle {msg} | elapsed {elapsed_precise} | ETA {eta_precise}",
+            )
+            .expect("valid template"),
+        );
+        bar
+    };
+    let mut sink = FileSink::new(out, &config, bar.clone(), &progress.samples);
+    let control = RunControl {
+        checkpoint_every,
+        stop: Some(stop),
+    };
+    let outcome = continue_run(progress, &mut sink, control).map_err(io_err)?;
+    bar.finish_and_clear();
+    sink.write_series().map_err(io_err)?;
+    let summary = match outcome {
+        RunOutcome::Finished(summary) => summary,
+        RunOutcome::Interrupted(p) => {
+            return Err(format!(
+                "interrupted at step {} of {} (cycle {:.3}); the checkpoint is in {}; \
+                 continue with: {resume_hint}",
+                p.world.step,
+                p.total_steps(),
+                p.world.step as f64 / config.steps_per_cycle() as f64,
+                out.join(checkpoint::FILE_NAME).display(),
+            ))
+        }
+        RunOutcome::Unhealthy { problem, last_good } => {
+            let orders = OrderAnalysis::default().analyze(&last_good.disks.position, &config.order);
+            let path = out.join("last-good-state.xyz");
+            write_atomic(&path, xyz::write_frame(&last_good, &orders).as_bytes())
+                .map_err(io_err)?;
+            return Err(format!(
+                "the run stopped at {problem}. The last good state (step {}, the last sample \
+                 before) is in {}",
+                last_good.step,
+                path.display()
+            ));
+        }
+    };
+    let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
+    write_atomic(&out.join("summary.json"), (json + "\n").as_bytes()).map_err(io_err)?;
+    Ok(*summary)
 }
 
 /// Keeps the time series and writes it atomically (at most every two seconds while running,
@@ -862,5 +915,191 @@ fn print_report(json: bool, report: &impl serde::Serialize, table: String) {
         );
     } else {
         print!("{table}");
+    }
+}
+
+/// One point of a sweep: its `--set` items and its folder name.
+struct SweepPoint {
+    sets: Vec<String>,
+    name: String,
+}
+
+fn sweep_points(vary: &[String], seeds: &[u64]) -> Result<Vec<SweepPoint>, String> {
+    let mut points: Vec<Vec<String>> = vec![Vec::new()];
+    for item in vary {
+        let (key, values) = item
+            .split_once('=')
+            .ok_or_else(|| format!("--vary {item}: expected KEY=V1,V2,..., e.g. --vary A=5,7"))?;
+        let values: Vec<&str> = values
+            .split(',')
+            .map(str::trim)
+            .filter(|v| !v.is_empty())
+            .collect();
+        if values.is_empty() {
+            return Err(format!("--vary {item}: no values"));
+        }
+        points = points
+            .into_iter()
+            .flat_map(|p| {
+                values.iter().map(move |v| {
+                    let mut q = p.clone();
+                    q.push(format!("{}={v}", key.trim()));
+                    q
+                })
+            })
+            .collect();
+    }
+    if !seeds.is_empty() {
+        points = points
+            .into_iter()
+            .flat_map(|p| {
+                seeds.iter().map(move |s| {
+                    let mut q = p.clone();
+                    q.push(format!("seed={s}"));
+                    q
+                })
+            })
+            .collect();
+    }
+    Ok(points
+        .into_iter()
+        .map(|sets| {
+            let name: String = sets
+                .join("_")
+                .chars()
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() || "=.-_".contains(c) {
+                        c
+                    } else {
+                        '-'
+                    }
+                })
+                .collect();
+            SweepPoint {
+                name: if name.is_empty() {
+                    "default".into()
+                } else {
+                    name
+                },
+                sets,
+            }
+        })
+        .collect())
+}
+
+/// One finished point in sweep.json: only what does not depend on the machine.
+#[derive(serde::Serialize)]
+struct SweepResult<'a> {
+    point: &'a [String],
+    folder: String,
+    f_hex: swirl::run::Estimate,
+    f_sq: swirl::run::Estimate,
+    steps: u64,
+    checksum: String,
+}
+
+fn sweep(args: SweepArgs) -> Result<(), String> {
+    use swirl::checkpoint;
+    use swirl::run::{RunProgress, RunSummary};
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, Arc::clone(&stop))
+            .map_err(|e| format!("cannot install the signal handler: {e}"))?;
+    }
+    let points = sweep_points(&args.vary, &args.seeds)?;
+    let mut extra = Vec::new();
+    if let Some(c) = args.cycles {
+        extra.push(format!("protocol.cycles={c}"));
+    }
+    // Every point's configuration is checked before any runs.
+    let configs: Vec<Config> = points
+        .iter()
+        .map(|p| {
+            let mut sets = extra.clone();
+            sets.extend(p.sets.iter().cloned());
+            effective_config(&args.config, &sets).map_err(|e| format!("point {}: {e}", p.name))
+        })
+        .collect::<Result<_, _>>()?;
+    let threads = args.threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        usize::from,
+    );
+    let folder = |p: &SweepPoint| args.out.join("points").join(&p.name);
+    let hint = "run the same swirl sweep command again (finished points are kept)";
+    let jobs: Vec<(&SweepPoint, &Config)> = points.iter().zip(&configs).collect();
+    let results = swirl::sweep::run_parallel(
+        &jobs,
+        threads,
+        |(point, config)| -> Result<RunSummary, String> {
+            let dir = folder(point);
+            // A finished point is a summary.json for the same configuration: keep it.
+            if let Ok(text) = fs::read_to_string(dir.join("summary.json")) {
+                if let Ok(summary) = serde_json::from_str::<RunSummary>(&text) {
+                    if summary.config == **config {
+                        return Ok(summary);
+                    }
+                }
+            }
+            let resumed = fs::read(dir.join(checkpoint::FILE_NAME))
+                .ok()
+                .and_then(|b| checkpoint::decode(&b).ok())
+                .filter(|p| p.config == **config);
+            let progress = match resumed {
+                Some(p) => p,
+                None => {
+                    let positions = random_positions(config)
+                        .map_err(|e| format!("point {}: initial state: {e}", point.name))?;
+                    let disks = Disks::at_rest(
+                        positions,
+                        config.system.disk_diameter,
+                        config.system.disk_mass,
+                    );
+                    RunProgress::start(config, disks, &format!("random (seed {})", config.seed))
+                }
+            };
+            let summary = run_in_folder(progress, &dir, true, args.checkpoint_every, &stop, hint)
+                .map_err(|e| format!("point {}: {e}", point.name))?;
+            eprintln!("finished {}: f_hex = {:.3}", point.name, summary.f_hex.mean);
+            Ok(summary)
+        },
+    )?;
+
+    let mut finished = Vec::new();
+    let mut failed = Vec::new();
+    for (point, result) in points.iter().zip(&results) {
+        match result {
+            Ok(s) => finished.push(SweepResult {
+                point: &point.sets,
+                folder: format!("points/{}", point.name),
+                f_hex: s.f_hex,
+                f_sq: s.f_sq,
+                steps: s.steps,
+                checksum: s.checksum.clone(),
+            }),
+            Err(e) => failed.push(e.clone()),
+        }
+    }
+    let io_err = |e: std::io::Error| format!("{}: {e}", args.out.display());
+    let json = serde_json::to_string_pretty(&serde_json::json!({
+        "points": points.len(),
+        "finished": finished.len(),
+        "results": finished,
+    }))
+    .expect("results serialise");
+    write_atomic(&args.out.join("sweep.json"), (json + "\n").as_bytes()).map_err(io_err)?;
+    println!(
+        "{} of {} points finished; results in {}",
+        finished.len(),
+        points.len(),
+        args.out.join("sweep.json").display()
+    );
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} point(s) did not finish:\n  {}",
+            failed.len(),
+            failed.join("\n  ")
+        ))
     }
 }
