@@ -132,11 +132,7 @@ impl Scenario {
         // Best effort: a cache that cannot be written only costs time later.
         if std::fs::create_dir_all(dir).is_ok() {
             if let Ok(json) = serde_json::to_string(&cached) {
-                let path = self.cache_path(dir);
-                let partial = path.with_extension("json.partial");
-                if std::fs::write(&partial, json).is_ok() {
-                    let _ = std::fs::rename(&partial, &path);
-                }
+                let _ = crate::io::atomic::write_atomic(&self.cache_path(dir), json.as_bytes());
             }
         }
         built

@@ -898,8 +898,11 @@ fn bench(args: BenchArgs) -> Result<(), String> {
     };
     if let Some(path) = &args.lammps_data {
         let half_width = 2.0 * (world.container.radius + world.container.amplitude);
-        fs::write(path, swirl::io::lammps::write_data(&world, half_width))
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        write_atomic(
+            path,
+            swirl::io::lammps::write_data(&world, half_width).as_bytes(),
+        )
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     }
     let report = swirl::bench::bench(&system, &world, &stepper, args.steps);
     print_report(args.json, &report, report.table());

@@ -135,10 +135,10 @@ pub fn write_report(
             let _ = writeln!(md, "\n{note}");
         }
         for f in &r.figures {
-            std::fs::write(dir.join(&f.file), super::plot::svg(f))?;
+            crate::io::atomic::write_atomic(&dir.join(&f.file), super::plot::svg(f).as_bytes())?;
             let _ = writeln!(md, "\n![{}]({})", f.title, f.file);
         }
     }
-    std::fs::write(dir.join("README.md"), md)?;
+    crate::io::atomic::write_atomic(&dir.join("README.md"), md.as_bytes())?;
     Ok(failed == 0)
 }
