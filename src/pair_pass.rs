@@ -6,10 +6,12 @@
 //! 1. **Select**: one tight loop over the Verlet list keeps the pairs within interaction
 //!    range, gathering their geometry, velocities and history into a batch of
 //!    [`BATCH`] lanes (one array per quantity);
-//! 2. **Law**: a branch-free loop over the lanes evaluates the pair law; every `if` of the
-//!    scalar law is a select, so the compiler can vectorise it (IEEE `+ − × ÷ sqrt` give
-//!    the same bits in a vector lane as in a scalar register, and Rust never fuses a
-//!    multiply-add);
+//! 2. **Law**: a branch-free loop over the lanes evaluates the pair law with its `if`s as
+//!    selects, so the compiler can vectorise it (built for AVX2 when the CPU has it; IEEE
+//!    `+ − × ÷ sqrt` give the same bits in a vector lane as in a scalar register, and Rust
+//!    never fuses a multiply-add). The two rare branches that need a division, a contact's
+//!    first step and a sliding contact, are only detected there: those lanes are redone by
+//!    `pair_interaction` itself;
 //! 3. **Apply**: the forces, torques, counters and new histories go back in key order.
 //!
 //! The result is the scalar law bit for bit (a proptest in `tests/pair_pass.rs` compares

@@ -8,7 +8,8 @@
 //!   hexagonal cluster has formed and rolls with the bottom; contacts are still rare (the
 //!   drag carries the cluster along), but every disk has close neighbours.
 //! - [`Scenario::WetCluster`]: the default point with wet disks after [`CLUSTER_CYCLES`]
-//!   cycles: bridges hold most disks in a network.
+//!   cycles: bridges hold most disks in a network and pull every bridged pair into
+//!   contact, about 3 contacts per disk.
 //! - [`Scenario::PressedPile`]: a resting container (A = 0) whose disks are pressed against
 //!   the wall by an in-plane body acceleration of magnitude [`PILE_ACCELERATION`] along −x
 //!   and settled for [`PILE_SETTLE_TIME`] time units with a bottom drag of
