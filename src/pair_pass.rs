@@ -430,7 +430,7 @@ fn apply(
     }
 }
 
-/// The law of the batch kernel for a single pair, for tests: one lane of [`evaluate`].
+/// The law of the batch kernel for a single pair, for tests: one lane of the batch.
 /// Returns `(force_on_i, torque_i, torque_j, history, overlap, in_contact)`.
 pub fn evaluate_one(
     laws: &PairLaws,
