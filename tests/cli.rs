@@ -1,14 +1,9 @@
 //! The `swirl` command as a user runs it: outputs written, errors reported without panics.
 
 use std::path::PathBuf;
-use std::process::Command;
 
-fn swirl(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_swirl"))
-        .args(args)
-        .output()
-        .expect("the swirl binary runs")
-}
+mod common;
+use common::swirl;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("swirl-cli-{}-{name}", std::process::id()));

@@ -15,12 +15,8 @@ use swirl::io::xyz;
 use swirl::run::{run, Observer, RunControl, RunOutcome, RunProgress, Sample};
 use swirl::state::Disks;
 
-fn swirl(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_swirl"))
-        .args(args)
-        .output()
-        .expect("the swirl binary runs")
-}
+mod common;
+use common::swirl;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("swirl-rel-{}-{name}", std::process::id()));
@@ -391,6 +387,19 @@ fn run_args(out: &Path) -> Vec<String> {
     .collect()
 }
 
+/// The next session of a run that may have been killed: resume from its checkpoint if it
+/// has one, else start it again.
+fn session_args(dir: &Path) -> Vec<String> {
+    if dir.join(checkpoint::FILE_NAME).exists() {
+        ["run", "--resume", &dir.display().to_string(), "--quiet"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    } else {
+        run_args(dir)
+    }
+}
+
 fn checksum_of(stdout: &[u8]) -> String {
     String::from_utf8_lossy(stdout)
         .lines()
@@ -515,19 +524,8 @@ fn sigkill_at_random_moments_loses_nothing() {
     let mut kills = 0;
     let mut finished = None;
     for delay in delays {
-        let resume = dir.join(checkpoint::FILE_NAME).exists();
-        let args: Vec<String> = if resume {
-            vec![
-                "run".into(),
-                "--resume".into(),
-                dir.display().to_string(),
-                "--quiet".into(),
-            ]
-        } else {
-            run_args(&dir)
-        };
         let mut child = Command::new(env!("CARGO_BIN_EXE_swirl"))
-            .args(&args)
+            .args(session_args(&dir))
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
@@ -552,23 +550,10 @@ fn sigkill_at_random_moments_loses_nothing() {
     eprintln!("SIGKILL test: {kills} kills landed, every file complete after each");
     let o = match finished {
         Some(o) => o,
-        None => {
-            let resume = dir.join(checkpoint::FILE_NAME).exists();
-            let args: Vec<String> = if resume {
-                vec![
-                    "run".into(),
-                    "--resume".into(),
-                    dir.display().to_string(),
-                    "--quiet".into(),
-                ]
-            } else {
-                run_args(&dir)
-            };
-            Command::new(env!("CARGO_BIN_EXE_swirl"))
-                .args(&args)
-                .output()
-                .unwrap()
-        }
+        None => Command::new(env!("CARGO_BIN_EXE_swirl"))
+            .args(session_args(&dir))
+            .output()
+            .unwrap(),
     };
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(checksum_of(&o.stdout), straight, "after {kills} kills");

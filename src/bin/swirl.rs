@@ -315,7 +315,7 @@ fn run(args: RunArgs) -> Result<(), String> {
             extra.push(format!("system.disks={}", s.positions.len()));
         }
         let config = effective_config(&args.config, &extra)?;
-        let (disks, initial_state) = match snapshot {
+        let progress = match snapshot {
             Some(s) => {
                 let path = args.init.as_ref().expect("snapshot implies --init");
                 check_inside_container(&config, &s.positions)
@@ -331,23 +331,11 @@ fn run(args: RunArgs) -> Result<(), String> {
                 if let Some(w) = s.spins {
                     disks.spin = w;
                 }
-                (disks, format!("snapshot {}", path.display()))
+                RunProgress::start(&config, disks, &format!("snapshot {}", path.display()))
             }
-            None => {
-                let positions =
-                    random_positions(&config).map_err(|e| format!("initial state: {e}"))?;
-                let disks = Disks::at_rest(
-                    positions,
-                    config.system.disk_diameter,
-                    config.system.disk_mass,
-                );
-                (disks, format!("random (seed {})", config.seed))
-            }
+            None => random_start(&config)?,
         };
-        (
-            RunProgress::start(&config, disks, &initial_state),
-            args.out.clone(),
-        )
+        (progress, args.out.clone())
     };
     let summary = run_in_folder(
         progress,
@@ -380,6 +368,21 @@ fn run(args: RunArgs) -> Result<(), String> {
     println!("checksum {}", summary.checksum);
     println!("wrote {}", out.display());
     Ok(())
+}
+
+/// A run about to start from the configured random placement.
+fn random_start(config: &Config) -> Result<swirl::run::RunProgress, String> {
+    let positions = random_positions(config).map_err(|e| format!("initial state: {e}"))?;
+    let disks = Disks::at_rest(
+        positions,
+        config.system.disk_diameter,
+        config.system.disk_mass,
+    );
+    Ok(swirl::run::RunProgress::start(
+        config,
+        disks,
+        &format!("random (seed {})", config.seed),
+    ))
 }
 
 /// Run or continue `progress` with its outputs in `out`: config.toml, the time series,
@@ -1003,7 +1006,7 @@ struct SweepResult<'a> {
 
 fn sweep(args: SweepArgs) -> Result<(), String> {
     use swirl::checkpoint;
-    use swirl::run::{RunProgress, RunSummary};
+    use swirl::run::RunSummary;
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(signal, Arc::clone(&stop))
@@ -1049,16 +1052,7 @@ fn sweep(args: SweepArgs) -> Result<(), String> {
                 .filter(|p| p.config == **config);
             let progress = match resumed {
                 Some(p) => p,
-                None => {
-                    let positions = random_positions(config)
-                        .map_err(|e| format!("point {}: initial state: {e}", point.name))?;
-                    let disks = Disks::at_rest(
-                        positions,
-                        config.system.disk_diameter,
-                        config.system.disk_mass,
-                    );
-                    RunProgress::start(config, disks, &format!("random (seed {})", config.seed))
-                }
+                None => random_start(config).map_err(|e| format!("point {}: {e}", point.name))?,
             };
             let summary = run_in_folder(progress, &dir, true, args.checkpoint_every, &stop, hint)
                 .map_err(|e| format!("point {}: {e}", point.name))?;

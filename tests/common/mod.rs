@@ -24,3 +24,11 @@ pub fn default_start(config: &Config) -> (World, Stepper) {
     let positions = random_positions(config).expect("the default state point can be placed");
     swirl::init::prepared_at_rest(config, positions)
 }
+
+/// Run the `swirl` binary of this build with `args`.
+pub fn swirl(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(args)
+        .output()
+        .expect("the swirl binary runs")
+}
