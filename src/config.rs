@@ -671,7 +671,7 @@ fn suggestion(message: &str) -> String {
 }
 
 /// Map a `--set` key to its dotted path, accepting the paper's symbols.
-fn resolve_key(key: &str) -> Result<Vec<String>, ConfigError> {
+pub fn resolve_key(key: &str) -> Result<Vec<String>, ConfigError> {
     let dotted = SYMBOLS
         .iter()
         .find(|(symbol, _)| *symbol == key)

@@ -49,8 +49,11 @@ pub mod order;
 pub mod pair_pass;
 pub mod run;
 pub mod scenario;
+pub mod sensitivity;
 pub mod state;
 pub mod step;
+pub mod study;
+pub mod study_plot;
 pub mod sweep;
 pub mod validation;
 

@@ -121,6 +121,11 @@ pub trait Observer {
     ) -> std::io::Result<()> {
         Ok(())
     }
+    /// The world at every sample of the averaging window (after `sample`), for analyses
+    /// that reclassify the same trajectory.
+    fn frame(&mut self, _world: &World) -> std::io::Result<()> {
+        Ok(())
+    }
     /// The whole state of the run, to be kept as a checkpoint.
     fn checkpoint(&mut self, _progress: &RunProgress) -> std::io::Result<()> {
         Ok(())
@@ -369,6 +374,7 @@ pub fn run(
                 let per = config.protocol.samples_per_cycle as f64;
                 p.block_hex[cycle - first_averaged_cycle as usize] += sample.f_hex / per;
                 p.block_sq[cycle - first_averaged_cycle as usize] += sample.f_sq / per;
+                observer.frame(&world)?;
             }
             p.sample_index += 1;
             last_good = world.clone();

@@ -16,6 +16,10 @@ use swirl::order::{DiskOrder, OrderAnalysis};
 use swirl::run::{Observer, Sample};
 use swirl::state::{Disks, World};
 
+#[path = "swirl/study.rs"]
+mod study;
+use study::{merge, plot, sensitivity, sweep};
+
 #[derive(Parser)]
 #[command(
     name = "swirl",
@@ -52,31 +56,102 @@ enum Command {
     /// cores; finished points are kept, so rerunning the same command after a crash or
     /// Ctrl-C only runs what is missing. Writes DIR/points/<point>/ and DIR/sweep.json.
     Sweep(SweepArgs),
+    /// Join the results of a sweep's shards (from one folder or several) into results.csv.
+    Merge(MergeArgs),
+    /// Draw a sweep's figure (curves, diagram or snapshot panels) from its results, without
+    /// running anything.
+    Plot(PlotArgs),
+    /// Reclassify the kept frames of sweeps with other q6 windows, cutoffs and minimum
+    /// neighbour counts, and score each against the paper's reported numbers.
+    Sensitivity(SensitivityArgs),
 }
 
 #[derive(Args)]
 struct SweepArgs {
+    /// A sweep file (validation/paper/*.toml): fixed settings, axes, seeds, the quick
+    /// protocol and the figure. Without it, the grid comes from --vary.
+    #[arg(value_name = "SWEEP.toml")]
+    file: Option<PathBuf>,
+    /// `paper`: 100 cycles averaged over the last 80, dt = t_c/50, the file's full grid (the
+    /// default with a sweep file). `quick`: the file's [quick] protocol and coarser grid.
+    #[arg(long, value_parser = swirl::study::Fidelity::parse)]
+    fidelity: Option<swirl::study::Fidelity>,
     #[command(flatten)]
     config: ConfigArgs,
     /// A parameter and its values, `--vary A=5,7,9.5` (keys as for --set); repeat it for
     /// more parameters.
-    #[arg(long, value_name = "KEY=V1,V2,...")]
+    #[arg(long, value_name = "KEY=V1,V2,...", conflicts_with = "file")]
     vary: Vec<String>,
-    /// Seeds run at every point, `--seeds 1,2,3` (default: the configured seed).
+    /// Seeds run at every point, `--seeds 1,2,3` (default: the sweep file's, or the
+    /// configured seed).
     #[arg(long, value_delimiter = ',')]
     seeds: Vec<u64>,
-    /// Number of drive cycles of every point.
+    /// Number of drive cycles of every point (overrides the fidelity's).
     #[arg(long)]
     cycles: Option<u64>,
     /// Output folder (created if needed).
     #[arg(long, short, default_value = "sweep")]
     out: PathBuf,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
-    threads: Option<u16>,
+    /// State points run at once (default: one per core).
+    #[arg(long, alias = "threads", value_parser = clap::value_parser!(u16).range(1..))]
+    jobs: Option<u16>,
     /// Checkpoint every point at the end of every this many cycles.
     #[arg(long, value_name = "CYCLES", value_parser = clap::value_parser!(u64).range(1..))]
     checkpoint_every: Option<u64>,
+    /// Run only slice K of N of the grid (points K, K+N, K+2N, …); its results go to
+    /// DIR/results-shard-K-of-N.csv, which `swirl merge DIR` joins.
+    #[arg(long, value_name = "K/N", value_parser = swirl::study::Shard::parse)]
+    shard: Option<swirl::study::Shard>,
+    /// Do not run: write DIR/sweep.sbatch, a Slurm job array of TASKS shards of this sweep.
+    #[arg(long, value_name = "TASKS", value_parser = clap::value_parser!(u64).range(1..))]
+    slurm: Option<u64>,
+    /// CPUs per array task of --slurm (each runs that many points at once).
+    #[arg(long, default_value_t = 1, requires = "slurm")]
+    slurm_cpus: u16,
+    /// Time limit per array task of --slurm, as sbatch reads it (e.g. 04:00:00).
+    #[arg(long, requires = "slurm")]
+    slurm_time: Option<String>,
+    /// Extra `#SBATCH` lines of --slurm, e.g. `--slurm-option=--partition=short`.
+    #[arg(long = "slurm-option", requires = "slurm")]
+    slurm_options: Vec<String>,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Sweep folders whose results (results.csv and results-shard-*.csv) are joined.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Where the joined results.csv goes (default: the first folder).
+    #[arg(long, short)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct PlotArgs {
+    /// A sweep folder (with results.csv and sweep.toml).
+    dir: PathBuf,
+    /// Where the figures go (default: the sweep folder).
+    #[arg(long, short)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct SensitivityArgs {
+    /// Sweep folders whose points kept frames.txt.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Neighbour cutoffs r_q to try.
+    #[arg(long, value_delimiter = ',', default_value = "1.1,1.2,1.3,1.4")]
+    cutoffs: Vec<f64>,
+    /// Half-widths of the q6 windows to try.
+    #[arg(long, value_delimiter = ',', default_value = "0.01,0.02,0.03,0.05")]
+    windows: Vec<f64>,
+    /// Minimum neighbour counts to try.
+    #[arg(long, value_delimiter = ',', default_value = "2,3,4")]
+    min_neighbors: Vec<usize>,
+    /// Write the table (Markdown) and the per-point numbers (CSV) here.
+    #[arg(long, short)]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -222,6 +297,9 @@ fn main() -> ExitCode {
         Command::Collide(args) => collide(args),
         Command::Bench(args) => bench(args),
         Command::Sweep(args) => sweep(args),
+        Command::Merge(args) => merge(args),
+        Command::Plot(args) => plot(args),
+        Command::Sensitivity(args) => sensitivity(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -344,6 +422,7 @@ fn run(args: RunArgs) -> Result<(), String> {
         args.checkpoint_every,
         &stop,
         &format!("swirl run --resume {}", out.display()),
+        false,
     )?;
 
     let err = |e: Option<f64>| e.map_or("n/a".to_string(), |e| format!("{e:.3}"));
@@ -395,6 +474,7 @@ fn run_in_folder(
     checkpoint_every: Option<u64>,
     stop: &AtomicBool,
     resume_hint: &str,
+    keep_frames: bool,
 ) -> Result<swirl::run::RunSummary, String> {
     use swirl::checkpoint;
     use swirl::run::{run as continue_run, RunControl, RunOutcome};
@@ -420,6 +500,9 @@ fn run_in_folder(
         bar
     };
     let mut sink = FileSink::new(out, &config, bar.clone(), &progress.samples);
+    if keep_frames {
+        sink.keep_frames(progress.world.step == 0).map_err(io_err)?;
+    }
     let control = RunControl {
         checkpoint_every,
         stop: Some(stop),
@@ -468,6 +551,8 @@ struct FileSink {
     period: f64,
     steps_per_cycle: u64,
     bar: ProgressBar,
+    /// `frames.txt`, appended to at every sample of the averaging window (sweeps only).
+    frames: Option<fs::File>,
 }
 
 const SERIES_HEADER: &str =
@@ -499,7 +584,32 @@ impl FileSink {
             period: config.drive.period,
             steps_per_cycle: config.steps_per_cycle(),
             bar,
+            frames: None,
         }
+    }
+
+    /// Keep the averaging window's frames in `frames.txt`: a fresh start empties the file, a
+    /// continued run appends to it (after ending a line a kill may have cut).
+    fn keep_frames(&mut self, fresh: bool) -> std::io::Result<()> {
+        use std::io::{Read, Seek, SeekFrom};
+        let path = self.dir.join("frames.txt");
+        let mut file = fs::OpenOptions::new()
+            .create(true)
+            .read(true)
+            .append(true)
+            .open(&path)?;
+        if fresh {
+            file.set_len(0)?;
+        } else if file.metadata()?.len() > 0 {
+            let mut last = [0u8; 1];
+            file.seek(SeekFrom::End(-1))?;
+            file.read_exact(&mut last)?;
+            if last[0] != b'\n' {
+                file.write_all(b"\n")?;
+            }
+        }
+        self.frames = Some(file);
+        Ok(())
     }
 
     fn write_series(&mut self) -> std::io::Result<()> {
@@ -522,6 +632,13 @@ impl Observer for FileSink {
             self.write_series()?;
         }
         Ok(())
+    }
+
+    fn frame(&mut self, world: &World) -> std::io::Result<()> {
+        match &mut self.frames {
+            Some(file) => file.write_all(swirl::io::frames::frame_text(world).as_bytes()),
+            None => Ok(()),
+        }
     }
 
     fn snapshot(&mut self, cycle: u64, world: &World, orders: &[DiskOrder]) -> std::io::Result<()> {
@@ -921,182 +1038,5 @@ fn print_report(json: bool, report: &impl serde::Serialize, table: String) {
         );
     } else {
         print!("{table}");
-    }
-}
-
-/// One point of a sweep: its `--set` items and its folder name.
-struct SweepPoint {
-    sets: Vec<String>,
-    name: String,
-}
-
-fn sweep_points(vary: &[String], seeds: &[u64]) -> Result<Vec<SweepPoint>, String> {
-    let mut points: Vec<Vec<String>> = vec![Vec::new()];
-    for item in vary {
-        let (key, values) = item
-            .split_once('=')
-            .ok_or_else(|| format!("--vary {item}: expected KEY=V1,V2,..., e.g. --vary A=5,7"))?;
-        let values: Vec<&str> = values
-            .split(',')
-            .map(str::trim)
-            .filter(|v| !v.is_empty())
-            .collect();
-        if values.is_empty() {
-            return Err(format!("--vary {item}: no values"));
-        }
-        points = points
-            .into_iter()
-            .flat_map(|p| {
-                values.iter().map(move |v| {
-                    let mut q = p.clone();
-                    q.push(format!("{}={v}", key.trim()));
-                    q
-                })
-            })
-            .collect();
-    }
-    if !seeds.is_empty() {
-        points = points
-            .into_iter()
-            .flat_map(|p| {
-                seeds.iter().map(move |s| {
-                    let mut q = p.clone();
-                    q.push(format!("seed={s}"));
-                    q
-                })
-            })
-            .collect();
-    }
-    Ok(points
-        .into_iter()
-        .map(|sets| {
-            let name: String = sets
-                .join("_")
-                .chars()
-                .map(|c| {
-                    if c.is_ascii_alphanumeric() || "=.-_".contains(c) {
-                        c
-                    } else {
-                        '-'
-                    }
-                })
-                .collect();
-            SweepPoint {
-                name: if name.is_empty() {
-                    "default".into()
-                } else {
-                    name
-                },
-                sets,
-            }
-        })
-        .collect())
-}
-
-/// One finished point in sweep.json: only what does not depend on the machine.
-#[derive(serde::Serialize)]
-struct SweepResult<'a> {
-    point: &'a [String],
-    folder: String,
-    f_hex: swirl::run::Estimate,
-    f_sq: swirl::run::Estimate,
-    steps: u64,
-    checksum: String,
-}
-
-fn sweep(args: SweepArgs) -> Result<(), String> {
-    use swirl::checkpoint;
-    use swirl::run::RunSummary;
-    let stop = Arc::new(AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(signal, Arc::clone(&stop))
-            .map_err(|e| format!("cannot install the signal handler: {e}"))?;
-    }
-    let points = sweep_points(&args.vary, &args.seeds)?;
-    let mut extra = Vec::new();
-    if let Some(c) = args.cycles {
-        extra.push(format!("protocol.cycles={c}"));
-    }
-    // Every point's configuration is checked before any runs.
-    let configs: Vec<Config> = points
-        .iter()
-        .map(|p| {
-            let mut sets = extra.clone();
-            sets.extend(p.sets.iter().cloned());
-            effective_config(&args.config, &sets).map_err(|e| format!("point {}: {e}", p.name))
-        })
-        .collect::<Result<_, _>>()?;
-    let threads = args.threads.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        usize::from,
-    );
-    let folder = |p: &SweepPoint| args.out.join("points").join(&p.name);
-    let hint = "run the same swirl sweep command again (finished points are kept)";
-    let jobs: Vec<(&SweepPoint, &Config)> = points.iter().zip(&configs).collect();
-    let results = swirl::sweep::run_parallel(
-        &jobs,
-        threads,
-        |(point, config)| -> Result<RunSummary, String> {
-            let dir = folder(point);
-            // A finished point is a summary.json for the same configuration: keep it.
-            if let Ok(text) = fs::read_to_string(dir.join("summary.json")) {
-                if let Ok(summary) = serde_json::from_str::<RunSummary>(&text) {
-                    if summary.config == **config {
-                        return Ok(summary);
-                    }
-                }
-            }
-            let resumed = fs::read(dir.join(checkpoint::FILE_NAME))
-                .ok()
-                .and_then(|b| checkpoint::decode(&b).ok())
-                .filter(|p| p.config == **config);
-            let progress = match resumed {
-                Some(p) => p,
-                None => random_start(config).map_err(|e| format!("point {}: {e}", point.name))?,
-            };
-            let summary = run_in_folder(progress, &dir, true, args.checkpoint_every, &stop, hint)
-                .map_err(|e| format!("point {}: {e}", point.name))?;
-            eprintln!("finished {}: f_hex = {:.3}", point.name, summary.f_hex.mean);
-            Ok(summary)
-        },
-    )?;
-
-    let mut finished = Vec::new();
-    let mut failed = Vec::new();
-    for (point, result) in points.iter().zip(&results) {
-        match result {
-            Ok(s) => finished.push(SweepResult {
-                point: &point.sets,
-                folder: format!("points/{}", point.name),
-                f_hex: s.f_hex,
-                f_sq: s.f_sq,
-                steps: s.steps,
-                checksum: s.checksum.clone(),
-            }),
-            Err(e) => failed.push(e.clone()),
-        }
-    }
-    let io_err = |e: std::io::Error| format!("{}: {e}", args.out.display());
-    let json = serde_json::to_string_pretty(&serde_json::json!({
-        "points": points.len(),
-        "finished": finished.len(),
-        "results": finished,
-    }))
-    .expect("results serialise");
-    write_atomic(&args.out.join("sweep.json"), (json + "\n").as_bytes()).map_err(io_err)?;
-    println!(
-        "{} of {} points finished; results in {}",
-        finished.len(),
-        points.len(),
-        args.out.join("sweep.json").display()
-    );
-    if failed.is_empty() {
-        Ok(())
-    } else {
-        Err(format!(
-            "{} point(s) did not finish:\n  {}",
-            failed.len(),
-            failed.join("\n  ")
-        ))
     }
 }

@@ -1,0 +1,456 @@
+//! Classification sensitivity: the same kept frames classified with other q6 windows,
+//! neighbour cutoffs and minimum neighbour counts, and each classifier scored against the
+//! numbers the paper reports (docs/MODEL.md, "What the paper reports").
+
+use crate::config::Order;
+use crate::io::frames::parse_frames;
+use crate::order::{classify, OrderAnalysis, OrderClass};
+use crate::study::ResultRow;
+use crate::Vec2;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+/// The three settings the paper leaves open.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Classifier {
+    pub cutoff: f64,
+    pub window: f64,
+    pub min_neighbors: usize,
+}
+
+impl Classifier {
+    pub fn from_order(order: &Order) -> Classifier {
+        Classifier {
+            cutoff: order.cutoff,
+            window: order.window,
+            min_neighbors: order.min_neighbors,
+        }
+    }
+
+    /// The same checks as the configuration's `[order]` section.
+    pub fn check(&self) -> Result<(), String> {
+        if !(self.cutoff.is_finite() && self.cutoff > 0.0) {
+            return Err(format!("cutoff {}: must be a positive number", self.cutoff));
+        }
+        if !(self.window.is_finite() && self.window > 0.0 && self.window <= 1.0) {
+            return Err(format!("window {}: must lie in (0, 1]", self.window));
+        }
+        Ok(())
+    }
+
+    fn rule(&self, base: &Order) -> Order {
+        Order {
+            cutoff: self.cutoff,
+            window: self.window,
+            min_neighbors: self.min_neighbors,
+            ..base.clone()
+        }
+    }
+
+    fn same(&self, other: &Classifier) -> bool {
+        (self.cutoff - other.cutoff).abs() < 1e-12
+            && (self.window - other.window).abs() < 1e-12
+            && self.min_neighbors == other.min_neighbors
+    }
+}
+
+/// One state point's mean fractions over its frames, for every classifier.
+#[derive(Debug, Clone)]
+pub struct PointFractions {
+    pub sweep: String,
+    pub row: ResultRow,
+    pub frames: usize,
+    /// Per classifier, in the order given.
+    pub f_hex: Vec<f64>,
+    pub f_sq: Vec<f64>,
+}
+
+impl PointFractions {
+    /// Classify every frame with every classifier; q6 is computed once per cutoff.
+    pub fn measure(
+        sweep: &str,
+        row: ResultRow,
+        frames: &[(u64, Vec<Vec2>)],
+        base: &Order,
+        classifiers: &[Classifier],
+    ) -> PointFractions {
+        let mut f_hex = vec![0.0; classifiers.len()];
+        let mut f_sq = vec![0.0; classifiers.len()];
+        let mut analysis = OrderAnalysis::default();
+        let mut cutoffs: Vec<f64> = classifiers.iter().map(|c| c.cutoff).collect();
+        cutoffs.sort_by(f64::total_cmp);
+        cutoffs.dedup();
+        for (_, positions) in frames {
+            let n = positions.len().max(1) as f64;
+            for &cutoff in &cutoffs {
+                let rule = Order {
+                    cutoff,
+                    ..base.clone()
+                };
+                let orders = analysis.analyze(positions, &rule);
+                for (k, c) in classifiers.iter().enumerate() {
+                    if c.cutoff != cutoff {
+                        continue;
+                    }
+                    let rule = c.rule(base);
+                    let (mut hex, mut sq) = (0usize, 0usize);
+                    for o in &orders {
+                        match classify(o.q6, o.neighbors, &rule) {
+                            OrderClass::Hexagonal => hex += 1,
+                            OrderClass::Square => sq += 1,
+                            OrderClass::Disordered => {}
+                        }
+                    }
+                    f_hex[k] += hex as f64 / n;
+                    f_sq[k] += sq as f64 / n;
+                }
+            }
+        }
+        let m = frames.len().max(1) as f64;
+        f_hex.iter_mut().for_each(|v| *v /= m);
+        f_sq.iter_mut().for_each(|v| *v /= m);
+        PointFractions {
+            sweep: sweep.to_owned(),
+            row,
+            frames: frames.len(),
+            f_hex,
+            f_sq,
+        }
+    }
+
+    /// Read a point's `frames.txt` text and measure it.
+    pub fn from_text(
+        sweep: &str,
+        row: ResultRow,
+        text: &str,
+        base: &Order,
+        classifiers: &[Classifier],
+    ) -> PointFractions {
+        PointFractions::measure(sweep, row, &parse_frames(text), base, classifiers)
+    }
+}
+
+/// A number the paper reports, and how to read it from our points.
+pub struct Target {
+    pub name: &'static str,
+    pub paper: f64,
+    /// Our value for classifier `k`, where the points allow it.
+    pub measure: fn(&[PointFractions], usize) -> Option<f64>,
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-9
+}
+
+/// Seed means per state point (A, P) among the points that pass `keep`.
+fn state_means(
+    points: &[PointFractions],
+    k: usize,
+    keep: &dyn Fn(&ResultRow) -> bool,
+) -> Vec<((f64, f64), f64)> {
+    let mut cells: BTreeMap<(i64, i64), (f64, f64, f64, usize)> = BTreeMap::new();
+    for p in points.iter().filter(|p| keep(&p.row)) {
+        let key = (
+            (p.row.amplitude * 1e6).round() as i64,
+            (p.row.period * 1e6).round() as i64,
+        );
+        let e = cells
+            .entry(key)
+            .or_insert((p.row.amplitude, p.row.period, 0.0, 0));
+        e.2 += p.f_hex[k];
+        e.3 += 1;
+    }
+    cells
+        .values()
+        .map(|&(a, pp, sum, n)| ((a, pp), sum / n as f64))
+        .collect()
+}
+
+fn dry_standard(r: &ResultRow) -> bool {
+    !r.wet && r.disks == 250 && close(r.gamma_b, 0.1)
+}
+
+fn max_of(v: &[((f64, f64), f64)]) -> Option<((f64, f64), f64)> {
+    v.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// The paper's reported numbers (docs/MODEL.md, "What the paper reports").
+pub fn paper_targets() -> Vec<Target> {
+    vec![
+        Target {
+            name: "dry, A = 6, γ_b = 0.1: largest f_hex over P (paper ≈ 0.3, at P = 80)",
+            paper: 0.3,
+            measure: |pts, k| {
+                max_of(&state_means(pts, k, &|r| {
+                    dry_standard(r) && close(r.amplitude, 6.0)
+                }))
+                .map(|m| m.1)
+            },
+        },
+        Target {
+            name: "dry, A = 6, γ_b = 0.01 and 0.05: mean f_hex over P (paper ≈ 0.3)",
+            paper: 0.3,
+            measure: |pts, k| {
+                let v = state_means(pts, k, &|r| {
+                    !r.wet
+                        && r.disks == 250
+                        && close(r.amplitude, 6.0)
+                        && (close(r.gamma_b, 0.01) || close(r.gamma_b, 0.05))
+                });
+                (!v.is_empty()).then(|| v.iter().map(|x| x.1).sum::<f64>() / v.len() as f64)
+            },
+        },
+        Target {
+            name: "dry (P, A) diagram, γ_b = 0.1: largest f_hex (paper ≈ 0.6)",
+            paper: 0.6,
+            measure: |pts, k| max_of(&state_means(pts, k, &dry_standard)).map(|m| m.1),
+        },
+        Target {
+            name: "wet: largest f_hex (paper: reaches 1)",
+            paper: 1.0,
+            measure: |pts, k| {
+                max_of(&state_means(pts, k, &|r| r.wet && r.disks == 250)).map(|m| m.1)
+            },
+        },
+        Target {
+            name: "wet f_hex where dry f_hex is largest (paper ≈ 0.5–0.6)",
+            paper: 0.55,
+            measure: |pts, k| {
+                let ((a, p), _) = max_of(&state_means(pts, k, &dry_standard))?;
+                state_means(pts, k, &|r| {
+                    r.wet
+                        && r.disks == 250
+                        && close(r.gamma_b, 0.1)
+                        && close(r.amplitude, a)
+                        && close(r.period, p)
+                })
+                .first()
+                .map(|m| m.1)
+            },
+        },
+    ]
+}
+
+/// The RMS deviation from the paper's numbers that the points allow, and each value.
+pub fn deviation(points: &[PointFractions], k: usize) -> (Option<f64>, Vec<Option<f64>>) {
+    let values: Vec<Option<f64>> = paper_targets()
+        .iter()
+        .map(|t| (t.measure)(points, k))
+        .collect();
+    let devs: Vec<f64> = paper_targets()
+        .iter()
+        .zip(&values)
+        .filter_map(|(t, v)| v.map(|v| (v - t.paper).powi(2)))
+        .collect();
+    let rms = (!devs.is_empty()).then(|| (devs.iter().sum::<f64>() / devs.len() as f64).sqrt());
+    (rms, values)
+}
+
+/// The Markdown report (score table, best classifier, per-point fractions of three
+/// representative points) and the CSV of every point and classifier.
+pub fn score(
+    points: &[PointFractions],
+    classifiers: &[Classifier],
+    default: &Classifier,
+) -> (String, String) {
+    let targets = paper_targets();
+    let mut md = String::from("# Classification sensitivity\n\n");
+    let sweeps: Vec<String> = {
+        let mut s: Vec<String> = points.iter().map(|p| p.sweep.clone()).collect();
+        s.dedup();
+        s
+    };
+    let frames: usize = points.iter().map(|p| p.frames).sum();
+    let _ = writeln!(
+        md,
+        "{} state points ({} frames) from {}; every classifier sees the same frames. \
+         Generated by `swirl sensitivity`.\n",
+        points.len(),
+        frames,
+        sweeps.join(", ")
+    );
+    md.push_str("The paper's numbers a classifier is scored on (RMS of the differences):\n\n");
+    for (i, t) in targets.iter().enumerate() {
+        let _ = writeln!(md, "- T{}: {}", i + 1, t.name);
+    }
+    md.push('\n');
+    let mut ranked: Vec<(usize, Option<f64>, Vec<Option<f64>>)> = (0..classifiers.len())
+        .map(|k| {
+            let (rms, values) = deviation(points, k);
+            (k, rms, values)
+        })
+        .collect();
+    ranked.sort_by(|a, b| {
+        a.1.unwrap_or(f64::INFINITY)
+            .total_cmp(&b.1.unwrap_or(f64::INFINITY))
+    });
+    let fmt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3}"));
+    if ranked.first().is_none_or(|r| r.1.is_none()) {
+        md.push_str(
+            "**No paper number can be read from these points** (they need the dry A = 6 curves, \
+             the dry diagram or wet points at N = 250).\n\n",
+        );
+    } else if let Some((best, rms, _)) = ranked.first() {
+        let c = classifiers[*best];
+        let default_rms = classifiers
+            .iter()
+            .position(|c| c.same(default))
+            .and_then(|k| deviation(points, k).0);
+        let _ = writeln!(
+            md,
+            "**Best fit:** cutoff r_q = {}, window ±{}, at least {} neighbours (RMS {}). \
+             **Default:** cutoff {}, window ±{}, at least {} neighbours (RMS {}).\n",
+            c.cutoff,
+            c.window,
+            c.min_neighbors,
+            fmt(*rms),
+            default.cutoff,
+            default.window,
+            default.min_neighbors,
+            fmt(default_rms)
+        );
+    }
+    md.push_str("| r_q | window | min N_b |");
+    for i in 0..targets.len() {
+        let _ = write!(md, " T{} |", i + 1);
+    }
+    md.push_str(" RMS |\n|---|---|---|");
+    md.push_str(&"---|".repeat(targets.len() + 1));
+    md.push('\n');
+    md.push_str("| paper | | |");
+    for t in &targets {
+        let _ = write!(md, " {} |", t.paper);
+    }
+    md.push_str(" 0 |\n");
+    for (k, rms, values) in &ranked {
+        let c = classifiers[*k];
+        let mark = if c.same(default) { " (default)" } else { "" };
+        let _ = write!(
+            md,
+            "| {}{mark} | ±{} | {} |",
+            c.cutoff, c.window, c.min_neighbors
+        );
+        for v in values {
+            let _ = write!(md, " {} |", fmt(*v));
+        }
+        let _ = writeln!(md, " {} |", fmt(*rms));
+    }
+
+    // Three representative points: the dry and the wet point richest in hexagonal order
+    // (with the default), and the dry point richest in square order.
+    let k0 = classifiers.iter().position(|c| c.same(default));
+    if let Some(k0) = k0 {
+        let pick = |wet: bool, hex: bool| {
+            points.iter().filter(|p| p.row.wet == wet).max_by(|a, b| {
+                let (x, y) = if hex {
+                    (a.f_hex[k0], b.f_hex[k0])
+                } else {
+                    (a.f_sq[k0], b.f_sq[k0])
+                };
+                x.total_cmp(&y)
+            })
+        };
+        let reps: Vec<&PointFractions> = [pick(false, true), pick(false, false), pick(true, true)]
+            .into_iter()
+            .flatten()
+            .collect();
+        md.push_str("\n## f_hex / f_sq of three state points under every classifier\n\n");
+        md.push_str("| r_q | window | min N_b |");
+        for p in &reps {
+            let _ = write!(
+                md,
+                " {} {} |",
+                if p.row.wet { "wet" } else { "dry" },
+                p.row.point
+            );
+        }
+        md.push_str("\n|---|---|---|");
+        md.push_str(&"---|".repeat(reps.len()));
+        md.push('\n');
+        for (k, c) in classifiers.iter().enumerate() {
+            let mark = if c.same(default) { " (default)" } else { "" };
+            let _ = write!(
+                md,
+                "| {}{mark} | ±{} | {} |",
+                c.cutoff, c.window, c.min_neighbors
+            );
+            for p in &reps {
+                let _ = write!(md, " {:.3} / {:.3} |", p.f_hex[k], p.f_sq[k]);
+            }
+            md.push('\n');
+        }
+    }
+
+    let mut csv = String::from(
+        "sweep,point,P,A,gamma_b,N,wet,seed,frames,cutoff,window,min_neighbors,f_hex,f_sq\n",
+    );
+    for p in points {
+        for (k, c) in classifiers.iter().enumerate() {
+            let r = &p.row;
+            let _ = writeln!(
+                csv,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                p.sweep,
+                r.point,
+                r.period,
+                r.amplitude,
+                r.gamma_b,
+                r.disks,
+                r.wet,
+                r.seed,
+                p.frames,
+                c.cutoff,
+                c.window,
+                c.min_neighbors,
+                p.f_hex[k],
+                p.f_sq[k]
+            );
+        }
+    }
+    (md, csv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A perfect triangular patch: the interior disks are hexagonal under every cutoff that
+    /// takes the first shell only, and a wider window never classifies fewer.
+    #[test]
+    fn wider_windows_never_classify_fewer_disks_as_hexagonal() {
+        let mut positions = Vec::new();
+        for i in -6i32..=6 {
+            for j in -6i32..=6 {
+                let x = i as f64 + 0.5 * j as f64;
+                let y = j as f64 * 3f64.sqrt() / 2.0;
+                // A small deterministic distortion.
+                let d = 0.02 * ((i * 7 + j * 13) % 5) as f64 / 5.0;
+                positions.push(Vec2::new(x + d, y - d));
+            }
+        }
+        let row = crate::study::parse_results(
+            &format!(
+                "{}\n0,p,80,6,0.1,250,0.4,false,1,quick,10,5,0,,0,,1,0,x\n",
+                crate::study::RESULTS_HEADER
+            ),
+            "t",
+        )
+        .unwrap()
+        .remove(0);
+        let classifiers: Vec<Classifier> = [0.01, 0.03, 0.05, 0.1]
+            .iter()
+            .map(|&w| Classifier {
+                cutoff: 1.2,
+                window: w,
+                min_neighbors: 3,
+            })
+            .collect();
+        let p =
+            PointFractions::measure("t", row, &[(0, positions)], &Order::default(), &classifiers);
+        for w in p.f_hex.windows(2) {
+            assert!(w[1] >= w[0], "{:?}", p.f_hex);
+        }
+        // 11 × 11 interior disks have six neighbours each.
+        assert!(p.f_hex[3] >= 121.0 / 169.0, "{:?}", p.f_hex);
+    }
+}

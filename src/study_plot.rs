@@ -1,0 +1,813 @@
+//! The figures of a sweep, drawn from its results: curves with error bars, (P, A) diagrams
+//! as coloured points like the paper's, seed scatter, and snapshot panels. Every figure
+//! names the fidelity and protocol it was made with.
+
+use crate::study::{PlotKind, PlotSpec, ResultRow};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+const WIDTH: f64 = 760.0;
+const HEIGHT: f64 = 500.0;
+const LEFT: f64 = 80.0;
+const RIGHT: f64 = 150.0;
+const TOP: f64 = 62.0;
+const BOTTOM: f64 = 56.0;
+const COLOURS: [&str; 7] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b",
+];
+
+/// A figure file: its name and its contents.
+pub struct FigureFile {
+    pub name: String,
+    pub contents: Vec<u8>,
+}
+
+/// The label of a plot key.
+pub fn key_label(key: &str) -> &str {
+    match key {
+        "P" => "P / t0",
+        "A" => "A / σ",
+        "gamma_b" => "γ_b",
+        "N" => "N",
+        "filling_fraction" => "f_f",
+        "f_hex" => "f_hex",
+        "f_sq" => "f_sq",
+        other => other,
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// "quick fidelity: 10 cycles, mean over the last 5; seeds 1, 2" from the rows.
+pub fn fidelity_line(rows: &[ResultRow]) -> String {
+    let mut fidelities: Vec<&str> = rows.iter().map(|r| r.fidelity.as_str()).collect();
+    fidelities.dedup();
+    let mut protocols: Vec<(u64, u64)> =
+        rows.iter().map(|r| (r.cycles, r.averaged_cycles)).collect();
+    protocols.sort_unstable();
+    protocols.dedup();
+    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let protocol: Vec<String> = protocols
+        .iter()
+        .map(|(c, a)| format!("{c} cycles, mean over the last {a}"))
+        .collect();
+    let seeds: Vec<String> = seeds.iter().map(u64::to_string).collect();
+    format!(
+        "{} fidelity: {}; dt = t_c/50; seed{} {}",
+        fidelities.join("/"),
+        protocol.join(" or "),
+        if seeds.len() > 1 { "s" } else { "" },
+        seeds.join(", ")
+    )
+}
+
+struct Scale {
+    lo: f64,
+    hi: f64,
+}
+
+impl Scale {
+    fn of(values: impl Iterator<Item = f64>) -> Scale {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in values.filter(|v| v.is_finite()) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        if !lo.is_finite() {
+            (lo, hi) = (0.0, 1.0);
+        }
+        if hi - lo < 1e-9 {
+            (lo, hi) = (lo - 0.5, hi + 0.5);
+        }
+        let pad = 0.06 * (hi - lo);
+        Scale {
+            lo: lo - pad,
+            hi: hi + pad,
+        }
+    }
+    fn fraction(&self, v: f64) -> f64 {
+        (v - self.lo) / (self.hi - self.lo)
+    }
+    fn ticks(&self) -> Vec<f64> {
+        let raw = (self.hi - self.lo) / 6.0;
+        let mag = 10f64.powf(raw.log10().floor());
+        let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+            .iter()
+            .map(|m| m * mag)
+            .find(|s| *s >= raw)
+            .unwrap_or(10.0 * mag);
+        let mut t = (self.lo / step).ceil() * step;
+        let mut out = Vec::new();
+        while t <= self.hi + 1e-9 * step {
+            out.push(if t.abs() < 1e-12 * step { 0.0 } else { t });
+            t += step;
+        }
+        out
+    }
+}
+
+fn tick_label(t: f64) -> String {
+    let s = format!("{t:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_owned()
+}
+
+/// The frame of a plot: title, subtitle, axes with ticks and labels.
+fn frame(
+    out: &mut String,
+    title: &str,
+    subtitle: &str,
+    x: Option<&Scale>,
+    y: &Scale,
+    xl: &str,
+    yl: &str,
+) {
+    let plot_w = WIDTH - LEFT - RIGHT;
+    let plot_h = HEIGHT - TOP - BOTTOM;
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        out,
+        r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
+        WIDTH / 2.0,
+        escape(title)
+    );
+    let _ = writeln!(
+        out,
+        r##"<text x="{}" y="42" text-anchor="middle" font-size="11" fill="#555">{}</text>"##,
+        WIDTH / 2.0,
+        escape(subtitle)
+    );
+    let _ = writeln!(
+        out,
+        r##"<rect x="{LEFT}" y="{TOP}" width="{plot_w}" height="{plot_h}" fill="none" stroke="#333"/>"##
+    );
+    for t in x.map(Scale::ticks).unwrap_or_default() {
+        let x = x.expect("ticks imply a scale");
+        let px = LEFT + x.fraction(t) * plot_w;
+        let _ = writeln!(
+            out,
+            r##"<line x1="{px:.1}" y1="{TOP}" x2="{px:.1}" y2="{:.1}" stroke="#e4e4e4"/><text x="{px:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
+            TOP + plot_h,
+            TOP + plot_h + 16.0,
+            tick_label(t)
+        );
+    }
+    for t in y.ticks() {
+        let py = TOP + (1.0 - y.fraction(t)) * plot_h;
+        let _ = writeln!(
+            out,
+            r##"<line x1="{LEFT}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
+            LEFT + plot_w,
+            LEFT - 6.0,
+            py + 4.0,
+            tick_label(t)
+        );
+    }
+    let _ = writeln!(
+        out,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+        LEFT + plot_w / 2.0,
+        HEIGHT - 16.0,
+        escape(xl)
+    );
+    let _ = writeln!(
+        out,
+        r#"<text x="20" y="{:.1}" text-anchor="middle" transform="rotate(-90 20 {:.1})">{}</text>"#,
+        TOP + plot_h / 2.0,
+        TOP + plot_h / 2.0,
+        escape(yl)
+    );
+}
+
+/// One curve point: the mean, and its error bar (half-width).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvePoint {
+    pub x: f64,
+    pub y: f64,
+    pub error: Option<f64>,
+}
+
+/// Mean of the rows of one (series, x) cell, with its error bar: with several seeds the
+/// standard error of the seed mean, `sd/sqrt(n)`; with one, the run's block standard error.
+pub fn cell(rows: &[&ResultRow], quantity: &str) -> (f64, Option<f64>) {
+    let values: Vec<f64> = rows.iter().filter_map(|r| r.get(quantity)).collect();
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n.max(1.0);
+    let error = if values.len() >= 2 {
+        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        Some((var / n).sqrt())
+    } else {
+        rows.first().and_then(|r| r.standard_error(quantity))
+    };
+    (mean, error)
+}
+
+/// Lines of `quantity` against `x`, one per value of `series`, with error bars.
+pub fn curves_svg(
+    rows: &[ResultRow],
+    x: &str,
+    series: &str,
+    quantity: &str,
+    title: &str,
+) -> String {
+    let mut groups: BTreeMap<i64, (f64, BTreeMap<i64, Vec<&ResultRow>>)> = BTreeMap::new();
+    for r in rows {
+        let (Some(s), Some(xv)) = (r.get(series), r.get(x)) else {
+            continue;
+        };
+        let key = (s * 1e6).round() as i64;
+        groups
+            .entry(key)
+            .or_insert_with(|| (s, BTreeMap::new()))
+            .1
+            .entry((xv * 1e6).round() as i64)
+            .or_default()
+            .push(r);
+    }
+    let curves: Vec<(f64, Vec<CurvePoint>)> = groups
+        .values()
+        .map(|(s, cells)| {
+            let points = cells
+                .values()
+                .map(|cell_rows| {
+                    let (y, error) = cell(cell_rows, quantity);
+                    CurvePoint {
+                        x: cell_rows[0].get(x).unwrap_or(f64::NAN),
+                        y,
+                        error,
+                    }
+                })
+                .collect();
+            (*s, points)
+        })
+        .collect();
+    let xs = Scale::of(curves.iter().flat_map(|c| c.1.iter().map(|p| p.x)));
+    let top = curves
+        .iter()
+        .flat_map(|c| c.1.iter().map(|p| p.y + p.error.unwrap_or(0.0)))
+        .fold(0.0f64, f64::max);
+    let ys = Scale {
+        lo: 0.0,
+        hi: (top * 1.1).clamp(0.1, 1.05),
+    };
+    let mut out = String::new();
+    frame(
+        &mut out,
+        title,
+        &fidelity_line(rows),
+        Some(&xs),
+        &ys,
+        key_label(x),
+        key_label(quantity),
+    );
+    let plot_w = WIDTH - LEFT - RIGHT;
+    let plot_h = HEIGHT - TOP - BOTTOM;
+    let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
+    let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
+    for (k, (s, points)) in curves.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let line: Vec<String> = points
+            .iter()
+            .map(|p| format!("{:.1},{:.1}", px(p.x), py(p.y)))
+            .collect();
+        let _ = writeln!(
+            out,
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.5"/>"#,
+            line.join(" ")
+        );
+        for p in points {
+            if let Some(e) = p.error {
+                let _ = writeln!(
+                    out,
+                    r#"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="{colour}"/><line x1="{3:.1}" y1="{1:.1}" x2="{4:.1}" y2="{1:.1}" stroke="{colour}"/><line x1="{3:.1}" y1="{2:.1}" x2="{4:.1}" y2="{2:.1}" stroke="{colour}"/>"#,
+                    px(p.x),
+                    py(p.y - e),
+                    py(p.y + e),
+                    px(p.x) - 3.0,
+                    px(p.x) + 3.0
+                );
+            }
+            let _ = writeln!(
+                out,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{colour}"/>"#,
+                px(p.x),
+                py(p.y)
+            );
+        }
+        let ly = TOP + 12.0 + 18.0 * k as f64;
+        let lx = WIDTH - RIGHT + 12.0;
+        let _ = writeln!(
+            out,
+            r#"<line x1="{lx}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{} = {}</text>"#,
+            lx + 20.0,
+            lx + 26.0,
+            ly + 4.0,
+            escape(key_label(series)),
+            tick_label(*s)
+        );
+    }
+    let _ = writeln!(
+        out,
+        r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#555">error bars: 1 s.e.</text>"##,
+        WIDTH - RIGHT + 12.0,
+        TOP + 18.0 * curves.len() as f64 + 24.0
+    );
+    out.push_str("</svg>\n");
+    out
+}
+
+/// A colour for a fraction in [0, 1]: light yellow (0) through green and blue to dark
+/// purple (1), close to viridis read backwards.
+pub fn colour_of(v: f64) -> String {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (0.0, [253.0, 231.0, 37.0]),
+        (0.25, [94.0, 201.0, 98.0]),
+        (0.5, [33.0, 145.0, 140.0]),
+        (0.75, [59.0, 82.0, 139.0]),
+        (1.0, [68.0, 1.0, 84.0]),
+    ];
+    let v = if v.is_finite() {
+        v.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let k = STOPS.iter().rposition(|s| s.0 <= v).unwrap_or(0).min(3);
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let t = (v - a.0) / (b.0 - a.0);
+    let c: Vec<u8> = (0..3)
+        .map(|i| (a.1[i] + t * (b.1[i] - a.1[i])).round() as u8)
+        .collect();
+    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+}
+
+/// The (x, y) plane with one coloured disk per state point (seed means), its value
+/// written inside, and a colour bar from 0 to 1.
+pub fn diagram_svg(rows: &[ResultRow], x: &str, y: &str, quantity: &str, title: &str) -> String {
+    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
+    for r in rows {
+        if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
+            cells
+                .entry(((xv * 1e6).round() as i64, (yv * 1e6).round() as i64))
+                .or_default()
+                .push(r);
+        }
+    }
+    let xs = Scale::of(rows.iter().filter_map(|r| r.get(x)));
+    let ys = Scale::of(rows.iter().filter_map(|r| r.get(y)));
+    let mut out = String::new();
+    frame(
+        &mut out,
+        title,
+        &fidelity_line(rows),
+        Some(&xs),
+        &ys,
+        key_label(x),
+        key_label(y),
+    );
+    let plot_w = WIDTH - LEFT - RIGHT;
+    let plot_h = HEIGHT - TOP - BOTTOM;
+    let distinct = |f: &dyn Fn(&(i64, i64)) -> i64| {
+        let mut v: Vec<i64> = cells.keys().map(f).collect();
+        v.sort_unstable();
+        v.dedup();
+        v.len().max(1) as f64
+    };
+    let nx = distinct(&|k| k.0);
+    let ny = distinct(&|k| k.1);
+    let radius = (0.42 * (plot_w / nx).min(plot_h / ny)).clamp(4.0, 22.0);
+    for cell_rows in cells.values() {
+        let (v, _) = cell(cell_rows, quantity);
+        let cx = LEFT + xs.fraction(cell_rows[0].get(x).unwrap_or(0.0)) * plot_w;
+        let cy = TOP + (1.0 - ys.fraction(cell_rows[0].get(y).unwrap_or(0.0))) * plot_h;
+        let text_colour = if v > 0.45 { "white" } else { "black" };
+        let _ = writeln!(
+            out,
+            r##"<circle cx="{cx:.1}" cy="{cy:.1}" r="{radius:.1}" fill="{}" stroke="#444" stroke-width="0.6"/>"##,
+            colour_of(v)
+        );
+        if radius >= 11.0 {
+            let _ = writeln!(
+                out,
+                r#"<text x="{cx:.1}" y="{:.1}" text-anchor="middle" font-size="{:.0}" fill="{text_colour}">{}</text>"#,
+                cy + 3.5,
+                (radius * 0.55).min(11.0),
+                format!("{v:.2}").trim_start_matches('0')
+            );
+        }
+    }
+    // Colour bar.
+    let bx = WIDTH - RIGHT + 30.0;
+    let steps = 50;
+    for i in 0..steps {
+        let v0 = i as f64 / steps as f64;
+        let h = plot_h / steps as f64;
+        let _ = writeln!(
+            out,
+            r#"<rect x="{bx:.1}" y="{:.2}" width="18" height="{:.2}" fill="{}"/>"#,
+            TOP + plot_h - (i + 1) as f64 * h,
+            h + 0.3,
+            colour_of(v0 + 0.5 / steps as f64)
+        );
+    }
+    for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+        let _ = writeln!(
+            out,
+            r#"<text x="{:.1}" y="{:.1}">{}</text>"#,
+            bx + 24.0,
+            TOP + plot_h * (1.0 - t) + 4.0,
+            tick_label(t)
+        );
+    }
+    let _ = writeln!(
+        out,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+        bx + 9.0,
+        TOP - 8.0,
+        escape(key_label(quantity))
+    );
+    out.push_str("</svg>\n");
+    out
+}
+
+/// A point's name without its seed: the rows of one state point.
+pub fn state_point(row: &ResultRow) -> String {
+    match row.point.rfind("_seed=") {
+        Some(i) => row.point[..i].to_owned(),
+        None if row.point.starts_with("seed=") => "default".to_owned(),
+        None => row.point.clone(),
+    }
+}
+
+/// Seed statistics of one state point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeedStats {
+    pub point: String,
+    pub seeds: usize,
+    pub mean: f64,
+    /// Seed-to-seed standard deviation (n − 1).
+    pub sd: f64,
+    pub min: f64,
+    pub max: f64,
+    /// Mean over seeds of each run's own block standard error.
+    pub block_se: f64,
+}
+
+pub fn seed_stats(rows: &[ResultRow], quantity: &str) -> Vec<SeedStats> {
+    let mut groups: Vec<(String, Vec<&ResultRow>)> = Vec::new();
+    for r in rows {
+        let p = state_point(r);
+        match groups.iter_mut().find(|g| g.0 == p) {
+            Some(g) => g.1.push(r),
+            None => groups.push((p, vec![r])),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(point, rs)| {
+            let v: Vec<f64> = rs.iter().filter_map(|r| r.get(quantity)).collect();
+            let n = v.len() as f64;
+            let mean = v.iter().sum::<f64>() / n;
+            let sd = if v.len() > 1 {
+                (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+            } else {
+                0.0
+            };
+            let ses: Vec<f64> = rs
+                .iter()
+                .filter_map(|r| r.standard_error(quantity))
+                .collect();
+            SeedStats {
+                point,
+                seeds: v.len(),
+                mean,
+                sd,
+                min: v.iter().copied().fold(f64::INFINITY, f64::min),
+                max: v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                block_se: ses.iter().sum::<f64>() / (ses.len().max(1) as f64),
+            }
+        })
+        .collect()
+}
+
+/// Markdown table of the seed statistics of f_hex and f_sq.
+pub fn seed_table(rows: &[ResultRow]) -> String {
+    let mut t = String::from(
+        "| state point | quantity | seeds | mean | seed-to-seed sd | min | max | mean block s.e. |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for q in ["f_hex", "f_sq"] {
+        for s in seed_stats(rows, q) {
+            let _ = writeln!(
+                t,
+                "| {} | {q} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |",
+                s.point, s.seeds, s.mean, s.sd, s.min, s.max, s.block_se
+            );
+        }
+    }
+    t
+}
+
+/// Each seed as a dot, the mean with ± one seed-to-seed sd, per state point.
+pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
+    let hex = seed_stats(rows, "f_hex");
+    let sq = seed_stats(rows, "f_sq");
+    let n = hex.len().max(1) as f64;
+    let xs = Scale {
+        lo: -0.5,
+        hi: n - 0.5,
+    };
+    let ys = Scale { lo: 0.0, hi: 1.0 };
+    let mut out = String::new();
+    frame(
+        &mut out,
+        title,
+        &fidelity_line(rows),
+        None,
+        &ys,
+        "state point",
+        "fraction",
+    );
+    let plot_w = WIDTH - LEFT - RIGHT;
+    let plot_h = HEIGHT - TOP - BOTTOM;
+    let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
+    let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
+    for (k, (quantity, stats, colour)) in [("f_hex", &hex, COLOURS[2]), ("f_sq", &sq, COLOURS[1])]
+        .iter()
+        .enumerate()
+    {
+        let shift = if k == 0 { -0.12 } else { 0.12 };
+        for (i, s) in stats.iter().enumerate() {
+            let x = px(i as f64 + shift);
+            for r in rows.iter().filter(|r| state_point(r) == s.point) {
+                let _ = writeln!(
+                    out,
+                    r#"<circle cx="{:.1}" cy="{:.1}" r="2.5" fill="none" stroke="{colour}"/>"#,
+                    x - 8.0,
+                    py(r.get(quantity).unwrap_or(0.0))
+                );
+            }
+            let _ = writeln!(
+                out,
+                r#"<line x1="{x:.1}" y1="{:.1}" x2="{x:.1}" y2="{:.1}" stroke="{colour}" stroke-width="1.5"/><circle cx="{x:.1}" cy="{:.1}" r="4" fill="{colour}"/>"#,
+                py(s.mean - s.sd),
+                py(s.mean + s.sd),
+                py(s.mean)
+            );
+        }
+        let ly = TOP + 12.0 + 18.0 * k as f64;
+        let lx = WIDTH - RIGHT + 12.0;
+        let _ = writeln!(
+            out,
+            r#"<circle cx="{:.1}" cy="{ly:.1}" r="4" fill="{colour}"/><text x="{:.1}" y="{:.1}">{quantity}</text>"#,
+            lx + 8.0,
+            lx + 20.0,
+            ly + 4.0
+        );
+    }
+    for (i, s) in hex.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="10">{}</text>"#,
+            px(i as f64),
+            TOP + plot_h + 30.0,
+            escape(&s.point)
+        );
+    }
+    let _ = writeln!(
+        out,
+        r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#555">bars: ±1 sd over seeds</text>"##,
+        WIDTH - RIGHT + 12.0,
+        TOP + 60.0
+    );
+    out.push_str("</svg>\n");
+    out
+}
+
+/// Base64 (RFC 4648, with padding), for pictures embedded in an SVG.
+pub fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(ALPHABET[((n >> (18 - 6 * k)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// A snapshot panel: one row per point, one column per cycle; `tile(row, column)` gives a
+/// tile's PNG, or `None` where the run did not reach that cycle.
+pub fn snapshot_panel_svg(
+    title: &str,
+    subtitle: &str,
+    row_labels: &[String],
+    cycles: &[u64],
+    tile: &dyn Fn(usize, usize) -> Option<(Vec<u8>, String)>,
+) -> String {
+    let size = 230.0;
+    let gap = 10.0;
+    let left = 150.0;
+    let top = 78.0;
+    let w = left + cycles.len() as f64 * (size + gap) + gap;
+    let h = top + row_labels.len() as f64 * (size + 36.0) + 10.0;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="13">"#
+    );
+    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        out,
+        r#"<text x="{:.1}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
+        w / 2.0,
+        escape(title)
+    );
+    let _ = writeln!(
+        out,
+        r##"<text x="{:.1}" y="42" text-anchor="middle" font-size="11" fill="#555">{}</text>"##,
+        w / 2.0,
+        escape(subtitle)
+    );
+    for (c, cycle) in cycles.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">t/P = {cycle}</text>"#,
+            left + c as f64 * (size + gap) + size / 2.0,
+            top - 10.0
+        );
+    }
+    for (r, label) in row_labels.iter().enumerate() {
+        let y = top + r as f64 * (size + 36.0);
+        let _ = writeln!(
+            out,
+            r#"<text x="10" y="{:.1}">{}</text>"#,
+            y + size / 2.0,
+            escape(label)
+        );
+        for c in 0..cycles.len() {
+            let x = left + c as f64 * (size + gap);
+            match tile(r, c) {
+                Some((png, caption)) => {
+                    let _ = writeln!(
+                        out,
+                        r#"<image x="{x:.1}" y="{y:.1}" width="{size}" height="{size}" href="data:image/png;base64,{}"/>"#,
+                        base64(&png)
+                    );
+                    let _ = writeln!(
+                        out,
+                        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="11">{}</text>"#,
+                        x + size / 2.0,
+                        y + size + 16.0,
+                        escape(&caption)
+                    );
+                }
+                None => {
+                    let _ = writeln!(
+                        out,
+                        r##"<rect x="{x:.1}" y="{y:.1}" width="{size}" height="{size}" fill="#f4f4f4" stroke="#ccc"/><text x="{:.1}" y="{:.1}" text-anchor="middle" fill="#777" font-size="11">not reached at this fidelity</text>"##,
+                        x + size / 2.0,
+                        y + size / 2.0
+                    );
+                }
+            }
+        }
+    }
+    let _ = writeln!(
+        out,
+        r##"<text x="10" y="{:.1}" font-size="11" fill="#555">green: hexagonal, red: square, black: disordered (q6 classification)</text>"##,
+        h - 4.0
+    );
+    out.push_str("</svg>\n");
+    out
+}
+
+/// The figures of a curves, diagram or seeds sweep (snapshots need the point folders; the
+/// CLI draws them).
+pub fn figures(
+    spec: &PlotSpec,
+    rows: &[ResultRow],
+    title: &str,
+) -> Result<Vec<FigureFile>, String> {
+    let need = |what: &Option<String>, name: &str| {
+        what.clone()
+            .ok_or_else(|| format!("[plot] of kind {:?} needs `{name}`", spec.kind))
+    };
+    let mut files = Vec::new();
+    match spec.kind {
+        PlotKind::Curves => {
+            let x = need(&spec.x, "x")?;
+            let series = need(&spec.series, "series")?;
+            for q in &spec.quantities {
+                files.push(FigureFile {
+                    name: format!("{q}.svg"),
+                    contents: curves_svg(rows, &x, &series, q, title).into_bytes(),
+                });
+            }
+        }
+        PlotKind::Diagram => {
+            let x = need(&spec.x, "x")?;
+            let y = need(&spec.y, "y")?;
+            for q in &spec.quantities {
+                files.push(FigureFile {
+                    name: format!("{q}.svg"),
+                    contents: diagram_svg(rows, &x, &y, q, &format!("{title}: {q}")).into_bytes(),
+                });
+            }
+        }
+        PlotKind::Seeds => {
+            files.push(FigureFile {
+                name: "seeds.svg".into(),
+                contents: seeds_svg(rows, title).into_bytes(),
+            });
+            files.push(FigureFile {
+                name: "seeds.md".into(),
+                contents: seed_table(rows).into_bytes(),
+            });
+        }
+        PlotKind::Snapshots => {}
+    }
+    Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_matches_rfc_4648_vectors() {
+        for (input, expected) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(input.as_bytes()), expected);
+        }
+    }
+
+    #[test]
+    fn a_cell_with_several_seeds_has_the_standard_error_of_their_mean() {
+        let row = |seed: u64, f_hex: f64| ResultRow {
+            index: 0,
+            point: format!("P=80_seed={seed}"),
+            period: 80.0,
+            amplitude: 6.0,
+            gamma_b: 0.1,
+            disks: 250,
+            filling_fraction: 0.4165,
+            wet: false,
+            seed,
+            fidelity: "quick".into(),
+            cycles: 10,
+            averaged_cycles: 5,
+            f_hex,
+            f_hex_se: Some(0.5),
+            f_sq: 0.0,
+            f_sq_se: None,
+            steps: 1,
+            wall_seconds: 0.0,
+            checksum: String::new(),
+        };
+        let rows = [row(1, 0.2), row(2, 0.4), row(3, 0.6)];
+        let refs: Vec<&ResultRow> = rows.iter().collect();
+        let (mean, err) = cell(&refs, "f_hex");
+        assert!((mean - 0.4).abs() < 1e-12);
+        // sd = 0.2 over three seeds: s.e. = 0.2 / sqrt(3).
+        assert!((err.unwrap() - 0.2 / 3f64.sqrt()).abs() < 1e-12);
+        // One seed: the run's own block error.
+        assert_eq!(cell(&refs[..1], "f_hex").1, Some(0.5));
+        let stats = seed_stats(&rows, "f_hex");
+        assert_eq!(stats.len(), 1);
+        assert_eq!(stats[0].point, "P=80");
+        assert!((stats[0].sd - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn colours_run_from_yellow_at_zero_to_purple_at_one() {
+        assert_eq!(colour_of(0.0), "#fde725");
+        assert_eq!(colour_of(1.0), "#440154");
+        assert_eq!(colour_of(f64::NAN), "#fde725");
+    }
+}
