@@ -171,6 +171,12 @@ impl SweepFile {
     pub fn parse(text: &str, origin: &str) -> Result<SweepFile, String> {
         let file: SweepFile = toml::from_str(text).map_err(|e| format!("{origin}: {e}"))?;
         for axis in &file.vary {
+            if file.set.contains_key(axis.key.trim()) {
+                return Err(format!(
+                    "{origin}: `{}` is both in [set] and varied by [[vary]]",
+                    axis.key
+                ));
+            }
             if axis.values.is_empty() || axis.quick.as_ref().is_some_and(|q| q.is_empty()) {
                 return Err(format!("{origin}: [[vary]] {}: no values", axis.key));
             }

@@ -614,6 +614,9 @@ pub fn base64(bytes: &[u8]) -> String {
     out
 }
 
+/// One tile of a snapshot panel: its PNG and its caption.
+pub type Tile = (Vec<u8>, String);
+
 /// A snapshot panel: one row per point, one column per cycle; `tile(row, column)` gives a
 /// tile's PNG, or `None` where the run did not reach that cycle.
 pub fn snapshot_panel_svg(
@@ -621,7 +624,7 @@ pub fn snapshot_panel_svg(
     subtitle: &str,
     row_labels: &[String],
     cycles: &[u64],
-    tile: &dyn Fn(usize, usize) -> Option<(Vec<u8>, String)>,
+    tile: &dyn Fn(usize, usize) -> Option<Tile>,
 ) -> String {
     let size = 230.0;
     let gap = 10.0;

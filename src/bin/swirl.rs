@@ -52,9 +52,10 @@ enum Command {
     /// per disk and the time split between neighbour search, pair forces, wall and
     /// integration.
     Bench(BenchArgs),
-    /// Run every combination of --vary values (and --seeds) as its own state point, on all
-    /// cores; finished points are kept, so rerunning the same command after a crash or
-    /// Ctrl-C only runs what is missing. Writes DIR/points/<point>/ and DIR/sweep.json.
+    /// Run a grid of state points (a sweep file, or every combination of --vary values and
+    /// --seeds) on all cores, or one --shard of it, or write a Slurm job array (--slurm).
+    /// Finished points are kept, so rerunning the same command after a crash or Ctrl-C only
+    /// runs what is missing. Writes DIR/points/<point>/, DIR/results.csv and DIR/sweep.json.
     Sweep(SweepArgs),
     /// Join the results of a sweep's shards (from one folder or several) into results.csv.
     Merge(MergeArgs),

@@ -134,7 +134,7 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
         .sum();
     let wet = chosen.iter().filter(|&&i| configs[i].capillary.wet).count();
     eprintln!(
-        "{}: {} of {} points at {} fidelity, {:.2e} particle-steps (about {:.1} core-hours \
+        "{}: {} of {} points at {} fidelity, {:.2e} particle-steps (about {:.2} core-hours \
          at 9 ns per dry and 26 ns per wet particle-step; {wet} wet)",
         plan.title,
         chosen.len(),
@@ -560,7 +560,7 @@ fn snapshot_panel(
 ) -> Result<swirl::study_plot::FigureFile, String> {
     use swirl::order::{fractions, OrderAnalysis};
     use swirl::state::{Disks, World};
-    let mut tiles: Vec<Vec<Option<(Vec<u8>, String)>>> = Vec::new();
+    let mut tiles: Vec<Vec<Option<swirl::study_plot::Tile>>> = Vec::new();
     for row in rows {
         let point_dir = dir.join("points").join(&row.point);
         let config = point_config(&point_dir)?;

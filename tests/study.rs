@@ -1,0 +1,269 @@
+//! Studies end to end on tiny points: a sweep file, its shards and their merge, the Slurm
+//! job-array script, the figures and the classification sensitivity.
+
+mod common;
+
+use common::swirl;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use swirl::study::{parse_results, ResultRow};
+
+const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/tiny-sweep.toml");
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swirl-study-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn ok(o: &Output) -> String {
+    assert!(
+        o.status.success(),
+        "stdout: {}\nstderr: {}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A refused command: exit 1 for bad input, 2 for a command line clap cannot parse.
+fn failed(o: &Output) -> String {
+    assert!(matches!(o.status.code(), Some(1 | 2)), "{o:?}");
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+fn rows(dir: &Path) -> Vec<ResultRow> {
+    let text = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    parse_results(&text, "results.csv")
+        .unwrap()
+        .iter()
+        .map(ResultRow::physics)
+        .collect()
+}
+
+fn local_sweep(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    let d = dir.to_str().unwrap();
+    ok(&swirl(&["sweep", TINY, "--fidelity", "quick", "--out", d]));
+    dir
+}
+
+#[test]
+fn shards_merged_equal_the_local_sweep() {
+    let local = local_sweep("local");
+    let local_rows = rows(&local);
+    assert_eq!(local_rows.len(), 6);
+    assert_eq!(local_rows[0].point, "A=2_seed=1");
+    assert!(local_rows
+        .iter()
+        .all(|r| r.fidelity == "quick" && r.cycles == 2));
+
+    let sharded = scratch("sharded");
+    let d = sharded.to_str().unwrap();
+    for k in ["1/3", "2/3", "3/3"] {
+        ok(&swirl(&[
+            "sweep",
+            TINY,
+            "--fidelity",
+            "quick",
+            "--shard",
+            k,
+            "--jobs",
+            "1",
+            "--out",
+            d,
+        ]));
+    }
+    assert!(!sharded.join("results.csv").exists());
+    let shard_one = std::fs::read_to_string(sharded.join("results-shard-1-of-3.csv")).unwrap();
+    // Shard 1 of 3 holds points 0 and 3.
+    let indices: Vec<usize> = parse_results(&shard_one, "s")
+        .unwrap()
+        .iter()
+        .map(|r| r.index)
+        .collect();
+    assert_eq!(indices, vec![0, 3]);
+    let out = ok(&swirl(&["merge", d]));
+    assert!(out.contains("merged 6 of 6 points"), "{out}");
+    assert_eq!(rows(&sharded), local_rows);
+}
+
+#[test]
+fn merge_names_missing_points_and_refuses_another_sweep() {
+    let partial = scratch("partial");
+    let d = partial.to_str().unwrap();
+    ok(&swirl(&[
+        "sweep",
+        TINY,
+        "--fidelity",
+        "quick",
+        "--shard",
+        "2/3",
+        "--out",
+        d,
+    ]));
+    let err = failed(&swirl(&["merge", d]));
+    assert!(err.contains("4 point(s) have no results yet"), "{err}");
+    assert!(err.contains("A=2_seed=1"), "{err}");
+    // What there is was still merged.
+    assert_eq!(rows(&partial).len(), 2);
+
+    // The same folder cannot take the sweep at another fidelity.
+    let err = failed(&swirl(&["sweep", TINY, "--fidelity", "paper", "--out", d]));
+    assert!(err.contains("holds another sweep"), "{err}");
+
+    let other = scratch("other");
+    let o = other.to_str().unwrap();
+    ok(&swirl(&[
+        "sweep", "--set", "N=30", "--set", "P=5", "--cycles", "1", "--vary", "A=1", "--out", o,
+    ]));
+    let err = failed(&swirl(&["merge", d, o]));
+    assert!(err.contains("hold different sweeps"), "{err}");
+}
+
+/// The job-array script run task by task, as Slurm would run it, gives the local results.
+#[test]
+fn the_slurm_script_runs_one_shard_per_array_task() {
+    let local = local_sweep("slurm-local");
+    let dir = scratch("slurm");
+    let d = dir.to_str().unwrap();
+    let out = ok(&swirl(&[
+        "sweep",
+        TINY,
+        "--fidelity",
+        "quick",
+        "--slurm",
+        "2",
+        "--slurm-cpus",
+        "1",
+        "--slurm-time",
+        "00:10:00",
+        "--out",
+        d,
+    ]));
+    assert!(out.contains("sbatch"), "{out}");
+    let script = std::fs::read_to_string(dir.join("sweep.sbatch")).unwrap();
+    for line in [
+        "#SBATCH --array=1-2",
+        "#SBATCH --cpus-per-task=1",
+        "#SBATCH --time=00:10:00",
+        "--shard \"${SLURM_ARRAY_TASK_ID}/2\"",
+        "--fidelity=quick",
+    ] {
+        assert!(script.contains(line), "{line} missing from\n{script}");
+    }
+    assert!(!dir.join("points").exists(), "--slurm must not run points");
+    for task in ["1", "2"] {
+        let o = Command::new("bash")
+            .arg(dir.join("sweep.sbatch"))
+            .env("SLURM_ARRAY_TASK_ID", task)
+            .env("SLURM_CPUS_PER_TASK", "1")
+            .output()
+            .unwrap();
+        ok(&o);
+    }
+    ok(&swirl(&["merge", d]));
+    assert_eq!(rows(&dir), rows(&local));
+}
+
+#[test]
+fn plot_draws_every_quantity_from_the_results_alone() {
+    let dir = local_sweep("plot");
+    let d = dir.to_str().unwrap();
+    // The figures come from results.csv: the point folders are not needed.
+    std::fs::remove_dir_all(dir.join("points")).unwrap();
+    let out = ok(&swirl(&["plot", d]));
+    for name in ["f_hex.svg", "f_sq.svg"] {
+        assert!(out.contains(name), "{out}");
+        let svg = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(svg.starts_with("<svg"), "{name}");
+        assert!(
+            svg.contains("quick fidelity: 2 cycles, mean over the last 1"),
+            "{name}"
+        );
+        // Three amplitudes, each a mean of two seeds with an error bar.
+        assert_eq!(svg.matches("<circle").count(), 3, "{name}");
+    }
+    let empty = scratch("plot-empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let err = failed(&swirl(&["plot", empty.to_str().unwrap()]));
+    assert!(err.contains("sweep.toml"), "{err}");
+}
+
+#[test]
+fn sensitivity_reclassifies_the_kept_frames() {
+    let dir = local_sweep("sensitivity");
+    let d = dir.to_str().unwrap();
+    let report = scratch("sensitivity-report");
+    let out = ok(&swirl(&[
+        "sensitivity",
+        d,
+        "--cutoffs",
+        "1.2,1.4",
+        "--windows",
+        "0.03,0.1",
+        "--min-neighbors",
+        "3",
+        "--out",
+        report.to_str().unwrap(),
+    ]));
+    assert!(out.contains("# Classification sensitivity"), "{out}");
+    let csv = std::fs::read_to_string(report.join("points.csv")).unwrap();
+    // Six points under four classifiers, and a header.
+    assert_eq!(csv.lines().count(), 1 + 6 * 4);
+    // The default classifier on the kept frames gives the run's own f_hex (frames keep
+    // positions to 1e-6 σ, far below any q6 window).
+    let results = rows(&dir);
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[9] == "1.2" && f[10] == "0.03" {
+            let row = results.iter().find(|r| r.point == f[1]).unwrap();
+            let f_hex: f64 = f[12].parse().unwrap();
+            assert!((f_hex - row.f_hex).abs() < 1e-12, "{line} vs {}", row.f_hex);
+        }
+    }
+    let err = failed(&swirl(&["sensitivity", d, "--windows", "0"]));
+    assert!(err.contains("window 0"), "{err}");
+}
+
+#[test]
+fn bad_sweep_input_is_refused_before_anything_runs() {
+    let dir = scratch("bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    let out = dir.join("out");
+    let o = out.to_str().unwrap();
+    for (text, expected) in [
+        (
+            "title = \"x\"\n[[vary]]\nkey = \"A\"\nvalue = [1]\n",
+            "unknown field `value`",
+        ),
+        (
+            "title = \"x\"\n[[vary]]\nkey = \"A\"\nvalues = []\n",
+            "A: no values",
+        ),
+        (
+            "title = \"x\"\n[set]\nA = 3\n[[vary]]\nkey = \"A\"\nvalues = [1]\n",
+            "both in [set]",
+        ),
+        ("title = \"x\"\n[set]\nperiod = 3\n", "unknown key"),
+        (
+            "title = \"x\"\n[quick]\naverage_fraction = 2\n",
+            "must lie in (0, 1]",
+        ),
+        ("[set]\nA = 3\n", "missing field `title`"),
+    ] {
+        std::fs::write(&file, text).unwrap();
+        let err = failed(&swirl(&["sweep", file.to_str().unwrap(), "--out", o]));
+        assert!(err.contains(expected), "{text}: {err}");
+        assert!(!out.join("points").exists(), "{text}");
+    }
+    let err = failed(&swirl(&["sweep", TINY, "--set", "A=5", "--out", o]));
+    assert!(err.contains("is varied by the sweep"), "{err}");
+    let err = failed(&swirl(&["sweep", TINY, "--shard", "4/3", "--out", o]));
+    assert!(err.contains("--shard 4/3"), "{err}");
+    let err = failed(&swirl(&["sweep", TINY, "--fidelity", "fast", "--out", o]));
+    assert!(err.contains("--fidelity fast"), "{err}");
+}
