@@ -108,6 +108,31 @@ fn a_killed_sweep_keeps_its_finished_points_and_ends_as_an_uninterrupted_one() {
         std::fs::read(straight.join("sweep.json")).unwrap(),
         "the resumed sweep's results differ from the uninterrupted one's"
     );
+    // results.csv equal too, but for the wall time; and every point's kept frames (which a
+    // continued point appends to) read back as the uninterrupted point's.
+    let physics = |d: &Path| -> Vec<swirl::study::ResultRow> {
+        let text = std::fs::read_to_string(d.join("results.csv")).unwrap();
+        swirl::study::parse_results(&text, "results.csv")
+            .unwrap()
+            .iter()
+            .map(swirl::study::ResultRow::physics)
+            .collect()
+    };
+    assert_eq!(physics(&dir), physics(&straight));
+    for (summary, _) in &after {
+        let point = summary.parent().unwrap();
+        let name = point.file_name().unwrap();
+        let frames = |d: &Path| {
+            swirl::io::frames::parse_frames(&std::fs::read_to_string(d.join("frames.txt")).unwrap())
+        };
+        let resumed = frames(point);
+        assert!(!resumed.is_empty());
+        assert_eq!(
+            resumed,
+            frames(&straight.join("points").join(name)),
+            "{name:?}: frames differ"
+        );
+    }
 }
 
 #[test]
