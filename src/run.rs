@@ -105,6 +105,11 @@ pub struct RunSummary {
     pub steps_per_second: f64,
     /// SHA-256 of the final state (layout in `checksum.rs` and ARCHITECTURE.md).
     pub checksum: String,
+    /// `f_hex` and `f_sq` were computed afterwards from the kept frames with the
+    /// configuration's `[order]` (`swirl sweep` after a change of classification); the time
+    /// series and the snapshot files keep the classes of the run.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub classified_from_frames: bool,
 }
 
 /// What a run reports as it goes. The engine calls these; they only read.
@@ -419,5 +424,6 @@ pub fn run(
         ns_per_particle_step: wall * 1e9 / particle_steps.max(1.0),
         steps_per_second: total as f64 / wall.max(1e-12),
         checksum: state_checksum(&world),
+        classified_from_frames: false,
     })))
 }

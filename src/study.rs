@@ -601,6 +601,50 @@ pub fn merge_rows(sources: Vec<(String, Vec<ResultRow>)>) -> Result<Vec<ResultRo
     Ok(by_index.into_values().map(|(_, r)| r).collect())
 }
 
+/// Whether two configurations differ at most in the classification (`[order]`), which never
+/// acts on the dynamics.
+pub fn same_dynamics(a: &Config, b: &Config) -> bool {
+    let mut a = a.clone();
+    a.order = b.order.clone();
+    a == *b
+}
+
+/// A finished point's summary for the classification of `config`, from the frames its run
+/// kept: the trajectory does not depend on the classifier, so a change of `[order]` needs
+/// no new run. `None` unless `config` differs from the run's only in `[order]` and the frames
+/// cover the whole averaging window.
+pub fn reclassify(summary: &RunSummary, config: &Config, frames_text: &str) -> Option<RunSummary> {
+    use crate::order::{fractions, OrderAnalysis};
+    use crate::run::Estimate;
+    if !same_dynamics(&summary.config, config) {
+        return None;
+    }
+    let per_cycle = config.protocol.samples_per_cycle as usize;
+    let frames = crate::io::frames::parse_frames(frames_text);
+    if frames.len() != summary.averaged_cycles as usize * per_cycle {
+        return None;
+    }
+    let first = summary.steps - summary.averaged_cycles * summary.steps_per_cycle;
+    if frames.first().is_none_or(|f| f.0 <= first) || frames.last()?.0 != summary.steps {
+        return None;
+    }
+    let mut analysis = OrderAnalysis::default();
+    let blocks = summary.averaged_cycles as usize;
+    let (mut hex, mut sq) = (vec![0.0; blocks], vec![0.0; blocks]);
+    for (k, (_, positions)) in frames.iter().enumerate() {
+        let f = fractions(&analysis.analyze(positions, &config.order));
+        hex[k / per_cycle] += f.hexagonal / per_cycle as f64;
+        sq[k / per_cycle] += f.square / per_cycle as f64;
+    }
+    Some(RunSummary {
+        config: config.clone(),
+        f_hex: Estimate::from_blocks(&hex),
+        f_sq: Estimate::from_blocks(&sq),
+        classified_from_frames: true,
+        ..summary.clone()
+    })
+}
+
 /// Particle-steps of a point: the cost measure of a sweep.
 pub fn particle_steps(config: &Config) -> f64 {
     config.protocol.cycles as f64 * config.steps_per_cycle() as f64 * config.system.disks as f64

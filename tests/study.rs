@@ -267,3 +267,59 @@ fn bad_sweep_input_is_refused_before_anything_runs() {
     let err = failed(&swirl(&["sweep", TINY, "--fidelity", "fast", "--out", o]));
     assert!(err.contains("--fidelity fast"), "{err}");
 }
+
+/// A change of classification needs no new run: finished points are reclassified from
+/// their kept frames and agree with points run with that classification from the start.
+#[test]
+fn a_new_classification_reclassifies_finished_points_from_their_frames() {
+    let dir = local_sweep("reclassify");
+    let d = dir.to_str().unwrap();
+    let before = rows(&dir);
+    let wide = "order.window=0.07";
+    let out = swirl(&[
+        "sweep",
+        TINY,
+        "--fidelity",
+        "quick",
+        "--set",
+        wide,
+        "--out",
+        d,
+    ]);
+    ok(&out);
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(log.matches("reclassified ").count(), 6, "{log}");
+    let direct = scratch("reclassify-direct");
+    let dd = direct.to_str().unwrap();
+    ok(&swirl(&[
+        "sweep",
+        TINY,
+        "--fidelity",
+        "quick",
+        "--set",
+        wide,
+        "--out",
+        dd,
+    ]));
+    let (re, fresh) = (rows(&dir), rows(&direct));
+    for ((r, f), b) in re.iter().zip(&fresh).zip(&before) {
+        assert_eq!(
+            (r.checksum.as_str(), r.steps),
+            (f.checksum.as_str(), f.steps)
+        );
+        assert_eq!(r.checksum, b.checksum, "the dynamics did not change");
+        // Frames keep positions to 1e-6 σ: at most a disk whose q6 lies that close to a
+        // window edge could flip, which moves a fraction by 1/(N × frames) = 1/(60 × 20).
+        let flip = 1.0 / (60.0 * 20.0);
+        assert!(
+            (r.f_hex - f.f_hex).abs() <= flip,
+            "{} vs {}",
+            r.f_hex,
+            f.f_hex
+        );
+        assert!((r.f_sq - f.f_sq).abs() <= flip, "{} vs {}", r.f_sq, f.f_sq);
+    }
+    let summary = std::fs::read_to_string(dir.join("points/A=2_seed=1/summary.json")).unwrap();
+    assert!(summary.contains("\"classified_from_frames\": true"));
+    assert!(summary.contains("\"window\": 0.07"));
+}

@@ -192,12 +192,27 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
                 )
             });
         };
-        // A finished point is a summary.json for the same configuration: keep it.
+        // A finished point is a summary.json for the same configuration: keep it. One that
+        // differs only in the classification is reclassified from its kept frames.
         if let Ok(text) = fs::read_to_string(dir.join("summary.json")) {
             if let Ok(summary) = serde_json::from_str::<RunSummary>(&text) {
                 if summary.config == *config {
                     report("kept", &summary);
                     return Ok(summary);
+                }
+                let frames = fs::read_to_string(dir.join("frames.txt")).unwrap_or_default();
+                if let Some(new) = study::reclassify(&summary, config, &frames) {
+                    let json = serde_json::to_string_pretty(&new).expect("summary serialises");
+                    write_atomic(
+                        &dir.join("config.toml"),
+                        super::describe_config(config).as_bytes(),
+                    )
+                    .and_then(|()| {
+                        write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())
+                    })
+                    .map_err(|e| format!("point {}: {e}", point.name))?;
+                    report("reclassified", &new);
+                    return Ok(new);
                 }
             }
         }
