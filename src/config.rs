@@ -302,7 +302,7 @@ impl Default for Order {
             cutoff: 1.2,
             hexagonal_q6: 0.7408,
             square_q6: 0.5863,
-            window: 0.03,
+            window: 0.07,
             min_neighbors: 3,
         }
     }

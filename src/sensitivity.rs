@@ -213,18 +213,22 @@ pub fn paper_targets() -> Vec<Target> {
             },
         },
         Target {
-            name: "wet f_hex where dry f_hex is largest (paper ≈ 0.5–0.6)",
+            name: "wet f_hex at the wet state point nearest the dry maximum, within ΔA ≤ 1.5 \
+                   and ΔP ≤ 25 (paper ≈ 0.5–0.6)",
             paper: 0.55,
             measure: |pts, k| {
                 let ((a, p), _) = max_of(&state_means(pts, k, &dry_standard))?;
                 state_means(pts, k, &|r| {
-                    r.wet
-                        && r.disks == 250
-                        && close(r.gamma_b, 0.1)
-                        && close(r.amplitude, a)
-                        && close(r.period, p)
+                    r.wet && r.disks == 250 && close(r.gamma_b, 0.1)
                 })
-                .first()
+                .into_iter()
+                .filter(|((wa, wp), _)| (wa - a).abs() <= 1.5 && (wp - p).abs() <= 25.0)
+                .min_by(|x, y| {
+                    let d = |((wa, wp), _): &((f64, f64), f64)| {
+                        ((wa - a) / 1.5).powi(2) + ((wp - p) / 25.0).powi(2)
+                    };
+                    d(x).total_cmp(&d(y))
+                })
                 .map(|m| m.1)
             },
         },

@@ -144,8 +144,13 @@ struct SensitivityArgs {
     /// Neighbour cutoffs r_q to try.
     #[arg(long, value_delimiter = ',', default_value = "1.1,1.2,1.3,1.4")]
     cutoffs: Vec<f64>,
-    /// Half-widths of the q6 windows to try.
-    #[arg(long, value_delimiter = ',', default_value = "0.01,0.02,0.03,0.05")]
+    /// Half-widths of the q6 windows to try (0.077 is the widest at which the hexagonal
+    /// and square windows do not overlap).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0.01,0.02,0.03,0.05,0.07"
+    )]
     windows: Vec<f64>,
     /// Minimum neighbour counts to try.
     #[arg(long, value_delimiter = ',', default_value = "2,3,4")]
