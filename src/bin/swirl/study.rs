@@ -575,12 +575,24 @@ fn snapshot_panel(
 ) -> Result<swirl::study_plot::FigureFile, String> {
     use swirl::order::{fractions, OrderAnalysis};
     use swirl::state::{Disks, World};
+    // The figure's cycles that the runs reached, and each run's last cycle (the paper's
+    // "after 100 cycles" is the last snapshot at any fidelity).
+    let longest = rows.iter().map(|r| r.cycles).max().unwrap_or(0);
+    let mut cycles: Vec<u64> = spec
+        .cycles
+        .iter()
+        .copied()
+        .filter(|&c| c <= longest)
+        .chain(rows.iter().map(|r| r.cycles))
+        .collect();
+    cycles.sort_unstable();
+    cycles.dedup();
     let mut tiles: Vec<Vec<Option<swirl::study_plot::Tile>>> = Vec::new();
     for row in rows {
         let point_dir = dir.join("points").join(&row.point);
         let config = point_config(&point_dir)?;
         let mut line = Vec::new();
-        for &cycle in &spec.cycles {
+        for &cycle in &cycles {
             let path = point_dir.join(format!("snapshot-cycle-{cycle:04}.xyz"));
             let Ok(text) = fs::read_to_string(&path) else {
                 line.push(None);
@@ -610,7 +622,7 @@ fn snapshot_panel(
         title,
         &swirl::study_plot::fidelity_line(rows),
         &labels,
-        &spec.cycles,
+        &cycles,
         &|r, c| tiles[r][c].clone(),
     );
     Ok(swirl::study_plot::FigureFile {
