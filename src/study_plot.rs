@@ -578,7 +578,7 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
             out,
             r#"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="10">{}</text>"#,
             px(i as f64),
-            TOP + plot_h + 30.0,
+            TOP + plot_h + 17.0,
             escape(&s.point)
         );
     }

@@ -131,10 +131,25 @@ fn lattice_interiors_are_classified_hexagonal_and_square() {
 
 #[test]
 fn classification_windows_and_minimum_neighbour_count() {
+    // The default windows (±0.07, chosen in reports/paper/README.md) around the two centres.
     let rule = Order::default();
-    assert_eq!(classify(0.7408 + 0.029, 6, &rule), OrderClass::Hexagonal);
-    assert_eq!(classify(0.7408 + 0.031, 6, &rule), OrderClass::Disordered);
-    assert_eq!(classify(0.5863 - 0.029, 4, &rule), OrderClass::Square);
+    let w = rule.window;
+    assert_eq!(w, 0.07);
+    assert_eq!(
+        classify(0.7408 + w - 0.001, 6, &rule),
+        OrderClass::Hexagonal
+    );
+    assert_eq!(
+        classify(0.7408 + w + 0.001, 6, &rule),
+        OrderClass::Disordered
+    );
+    assert_eq!(classify(0.5863 - w + 0.001, 4, &rule), OrderClass::Square);
+    assert_eq!(
+        classify(0.5863 - w - 0.001, 4, &rule),
+        OrderClass::Disordered
+    );
+    // Between the windows (they do not overlap below ±0.077).
+    assert_eq!(classify(0.6635, 6, &rule), OrderClass::Disordered);
     assert_eq!(classify(0.7408, 2, &rule), OrderClass::Disordered);
     assert_eq!(classify(0.3125, 8, &rule), OrderClass::Disordered);
 }
