@@ -488,6 +488,13 @@ fn run_in_folder(
     let io_err = |e: std::io::Error| format!("{}: {e}", out.display());
 
     fs::create_dir_all(out).map_err(io_err)?;
+    // Temporary files of writes a kill interrupted: never read, removed here (one run writes
+    // a run folder at a time).
+    for entry in fs::read_dir(out).map_err(io_err)?.flatten() {
+        if entry.file_name().to_string_lossy().ends_with(".partial") {
+            let _ = fs::remove_file(entry.path());
+        }
+    }
     write_atomic(
         &out.join("config.toml"),
         describe_config(&config).as_bytes(),
