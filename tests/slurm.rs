@@ -6,20 +6,10 @@
 
 mod common;
 
-use common::swirl;
+use common::{results_physics as physics, swirl};
 use std::process::Command;
-use swirl::study::{parse_results, ResultRow};
 
 const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/tiny-sweep.toml");
-
-fn physics(dir: &std::path::Path) -> Vec<ResultRow> {
-    let text = std::fs::read_to_string(dir.join("results.csv")).unwrap();
-    parse_results(&text, "results.csv")
-        .unwrap()
-        .iter()
-        .map(ResultRow::physics)
-        .collect()
-}
 
 fn show(what: &str, o: &std::process::Output) {
     println!(

@@ -3,10 +3,10 @@
 
 mod common;
 
-use common::swirl;
-use std::path::{Path, PathBuf};
+use common::{results_physics as rows, swirl};
+use std::path::PathBuf;
 use std::process::{Command, Output};
-use swirl::study::{parse_results, ResultRow};
+use swirl::study::parse_results;
 
 const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/tiny-sweep.toml");
 
@@ -32,15 +32,6 @@ fn failed(o: &Output) -> String {
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(!err.contains("panicked"), "{err}");
     err
-}
-
-fn rows(dir: &Path) -> Vec<ResultRow> {
-    let text = std::fs::read_to_string(dir.join("results.csv")).unwrap();
-    parse_results(&text, "results.csv")
-        .unwrap()
-        .iter()
-        .map(ResultRow::physics)
-        .collect()
 }
 
 fn local_sweep(name: &str) -> PathBuf {

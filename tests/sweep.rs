@@ -1,6 +1,8 @@
 //! `swirl sweep`: every combination of the varied values, on all cores, and a killed sweep
 //! keeps every finished point when it is run again.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -110,15 +112,10 @@ fn a_killed_sweep_keeps_its_finished_points_and_ends_as_an_uninterrupted_one() {
     );
     // results.csv equal too, but for the wall time; and every point's kept frames (which a
     // continued point appends to) read back as the uninterrupted point's.
-    let physics = |d: &Path| -> Vec<swirl::study::ResultRow> {
-        let text = std::fs::read_to_string(d.join("results.csv")).unwrap();
-        swirl::study::parse_results(&text, "results.csv")
-            .unwrap()
-            .iter()
-            .map(swirl::study::ResultRow::physics)
-            .collect()
-    };
-    assert_eq!(physics(&dir), physics(&straight));
+    assert_eq!(
+        common::results_physics(&dir),
+        common::results_physics(&straight)
+    );
     for (summary, _) in &after {
         let point = summary.parent().unwrap();
         let name = point.file_name().unwrap();

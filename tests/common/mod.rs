@@ -32,3 +32,14 @@ pub fn swirl(args: &[&str]) -> std::process::Output {
         .output()
         .expect("the swirl binary runs")
 }
+
+/// The rows of a sweep folder's results.csv without the wall time: what must agree between
+/// two sweeps of the same points, wherever they ran.
+pub fn results_physics(dir: &std::path::Path) -> Vec<swirl::study::ResultRow> {
+    let text = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    swirl::study::parse_results(&text, "results.csv")
+        .unwrap()
+        .iter()
+        .map(swirl::study::ResultRow::physics)
+        .collect()
+}
