@@ -3,7 +3,6 @@
 //! numbers the paper reports (docs/MODEL.md, "What the paper reports").
 
 use crate::config::Order;
-use crate::io::frames::parse_frames;
 use crate::order::{classify, OrderAnalysis, OrderClass};
 use crate::study::ResultRow;
 use crate::Vec2;
@@ -116,17 +115,6 @@ impl PointFractions {
             f_hex,
             f_sq,
         }
-    }
-
-    /// Read a point's `frames.txt` text and measure it.
-    pub fn from_text(
-        sweep: &str,
-        row: ResultRow,
-        text: &str,
-        base: &Order,
-        classifiers: &[Classifier],
-    ) -> PointFractions {
-        PointFractions::measure(sweep, row, &parse_frames(text), base, classifiers)
     }
 }
 

@@ -3,6 +3,7 @@
 //! names the fidelity and protocol it was made with.
 
 use crate::study::{PlotKind, PlotSpec, ResultRow};
+use crate::validation::plot::escape;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -34,12 +35,6 @@ pub fn key_label(key: &str) -> &str {
         "f_sq" => "f_sq",
         other => other,
     }
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 /// "quick fidelity: 10 cycles, mean over the last 5; seeds 1, 2" from the rows.
@@ -118,7 +113,8 @@ fn tick_label(t: f64) -> String {
     s.to_owned()
 }
 
-/// The frame of a plot: title, subtitle, axes with ticks and labels.
+/// The frame of a plot: title, subtitle, axes with ticks and labels. Returns the plot
+/// area's width and height.
 fn frame(
     out: &mut String,
     title: &str,
@@ -127,7 +123,7 @@ fn frame(
     y: &Scale,
     xl: &str,
     yl: &str,
-) {
+) -> (f64, f64) {
     let plot_w = WIDTH - LEFT - RIGHT;
     let plot_h = HEIGHT - TOP - BOTTOM;
     let _ = writeln!(
@@ -187,6 +183,7 @@ fn frame(
         TOP + plot_h / 2.0,
         escape(yl)
     );
+    (plot_w, plot_h)
 }
 
 /// One curve point: the mean, and its error bar (half-width).
@@ -261,7 +258,7 @@ pub fn curves_svg(
         hi: (top * 1.1).clamp(0.1, 1.05),
     };
     let mut out = String::new();
-    frame(
+    let (plot_w, plot_h) = frame(
         &mut out,
         title,
         &fidelity_line(rows),
@@ -270,8 +267,6 @@ pub fn curves_svg(
         key_label(x),
         key_label(quantity),
     );
-    let plot_w = WIDTH - LEFT - RIGHT;
-    let plot_h = HEIGHT - TOP - BOTTOM;
     let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
     let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
     for (k, (s, points)) in curves.iter().enumerate() {
@@ -365,7 +360,7 @@ pub fn diagram_svg(rows: &[ResultRow], x: &str, y: &str, quantity: &str, title: 
     let xs = Scale::of(rows.iter().filter_map(|r| r.get(x)));
     let ys = Scale::of(rows.iter().filter_map(|r| r.get(y)));
     let mut out = String::new();
-    frame(
+    let (plot_w, plot_h) = frame(
         &mut out,
         title,
         &fidelity_line(rows),
@@ -374,8 +369,6 @@ pub fn diagram_svg(rows: &[ResultRow], x: &str, y: &str, quantity: &str, title: 
         key_label(x),
         key_label(y),
     );
-    let plot_w = WIDTH - LEFT - RIGHT;
-    let plot_h = HEIGHT - TOP - BOTTOM;
     let distinct = |f: &dyn Fn(&(i64, i64)) -> i64| {
         let mut v: Vec<i64> = cells.keys().map(f).collect();
         v.sort_unstable();
@@ -527,7 +520,7 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
     };
     let ys = Scale { lo: 0.0, hi: 1.0 };
     let mut out = String::new();
-    frame(
+    let (plot_w, plot_h) = frame(
         &mut out,
         title,
         &fidelity_line(rows),
@@ -536,8 +529,6 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
         "state point",
         "fraction",
     );
-    let plot_w = WIDTH - LEFT - RIGHT;
-    let plot_h = HEIGHT - TOP - BOTTOM;
     let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
     let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
     for (k, (quantity, stats, colour)) in [("f_hex", &hex, COLOURS[2]), ("f_sq", &sq, COLOURS[1])]

@@ -93,7 +93,8 @@ impl Axis {
     }
 }
 
-fn escape(s: &str) -> String {
+/// Text made safe for SVG (also used by the study figures).
+pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
