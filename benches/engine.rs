@@ -16,9 +16,9 @@
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use std::path::Path;
 use std::time::Duration;
-use swirl::order::OrderAnalysis;
-use swirl::scenario::Scenario;
-use swirl::step::HistoryMode;
+use swirl::analysis::order::OrderAnalysis;
+use swirl::bench::scenario::Scenario;
+use swirl::engine::step::HistoryMode;
 
 fn state_cache() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench-states")

@@ -10,9 +10,9 @@
 use iai_callgrind::{library_benchmark, library_benchmark_group, main};
 use std::hint::black_box;
 use std::path::Path;
-use swirl::scenario::Scenario;
-use swirl::state::World;
-use swirl::step::{HistoryMode, Stepper};
+use swirl::bench::scenario::Scenario;
+use swirl::engine::state::World;
+use swirl::engine::step::{HistoryMode, Stepper};
 
 fn prepared(scenario: Scenario) -> (World, Stepper) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench-states");
@@ -24,7 +24,7 @@ fn prepared(scenario: Scenario) -> (World, Stepper) {
             dir.display()
         )
     });
-    let mut stepper = Stepper::new(&scenario.config());
+    let mut stepper = scenario.config().stepper();
     stepper.prepare(&mut world);
     (world, stepper)
 }

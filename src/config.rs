@@ -5,6 +5,11 @@
 //! field with `--set key=value` (by full dotted path or by the paper's symbol), checked for
 //! physical consistency, and written back as TOML that reads in again unchanged.
 
+pub use crate::engine::contact::NormalLaw;
+use crate::engine::contact::{BridgeLaw, ContactModel, SpringDashpot};
+use crate::engine::state::{Container, Disks, World};
+use crate::engine::step::{Laws, Stepper};
+use crate::Vec2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::fmt;
@@ -25,7 +30,7 @@ pub struct Config {
     pub bottom: Bottom,
     pub external: External,
     pub capillary: Capillary,
-    pub contact: ContactModel,
+    pub contact: ContactOptions,
     pub numerics: Numerics,
     pub protocol: Protocol,
     pub order: Order,
@@ -109,19 +114,11 @@ pub struct Capillary {
     pub rupture_distance: f64,
 }
 
-/// Which normal force law, for validation. The paper's model is `hertz`, unclamped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum NormalLaw {
-    /// `F = sqrt(δ/d) (k δ − γ m_eff u)` — the paper's law.
-    Hertz,
-    /// `F = k δ − γ m_eff u` — the linear spring–dashpot, for validation.
-    Linear,
-}
-
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct ContactModel {
+/// The `[contact]` section: which normal law, and whether to clamp it.
+pub struct ContactOptions {
+    /// `hertz` (the paper's) or `linear` (for validation).
     pub normal_law: NormalLaw,
     /// Clamp the normal force at zero (no attraction at the end of a damped contact).
     pub clamp_normal: bool,
@@ -212,7 +209,7 @@ impl Default for Config {
             bottom: Bottom::default(),
             external: External::default(),
             capillary: Capillary::default(),
-            contact: ContactModel::default(),
+            contact: ContactOptions::default(),
             numerics: Numerics::default(),
             protocol: Protocol::default(),
             order: Order::default(),
@@ -265,9 +262,9 @@ impl Default for Capillary {
     }
 }
 
-impl Default for ContactModel {
+impl Default for ContactOptions {
     fn default() -> Self {
-        ContactModel {
+        ContactOptions {
             normal_law: NormalLaw::Hertz,
             clamp_normal: false,
         }
@@ -454,6 +451,67 @@ impl Config {
     /// Steps in one drive period (rounded to the nearest whole number for explicit steps).
     pub fn steps_per_cycle(&self) -> u64 {
         (self.drive.period / self.time_step()).round().max(1.0) as u64
+    }
+
+    /// The spring–dashpot of one kind of contact with this file's `[contact]` options.
+    pub fn spring_dashpot(&self, params: &ContactParams) -> SpringDashpot {
+        SpringDashpot {
+            normal_stiffness: params.normal_stiffness,
+            tangential_stiffness: params.tangential_stiffness(),
+            friction: params.friction,
+            normal_damping: params.normal_damping,
+            tangential_damping: params.tangential_damping,
+            law: self.contact.normal_law,
+            clamp_normal: self.contact.clamp_normal,
+        }
+    }
+
+    /// The disk–disk contact model: `[particle]`, and `[capillary]` for wet disks.
+    pub fn pair_model(&self) -> ContactModel {
+        ContactModel {
+            spring_dashpot: self.spring_dashpot(&self.particle),
+            bridge: self.capillary.wet.then_some(BridgeLaw {
+                strength: self.capillary.strength,
+                rupture_distance: self.capillary.rupture_distance,
+            }),
+        }
+    }
+
+    /// The disk–wall contact model: `[wall]`, never a bridge.
+    pub fn wall_model(&self) -> ContactModel {
+        ContactModel {
+            spring_dashpot: self.spring_dashpot(&self.wall),
+            bridge: None,
+        }
+    }
+
+    /// Every law of the engine.
+    pub fn laws(&self) -> Laws {
+        Laws {
+            pair: self.pair_model(),
+            wall: self.wall_model(),
+            bottom_damping: self.bottom.damping,
+            body_acceleration: Vec2::from(self.external.acceleration),
+        }
+    }
+
+    /// A stepper with these laws and this file's Verlet skin.
+    pub fn stepper(&self) -> Stepper {
+        Stepper::new(self.laws(), self.numerics.skin)
+    }
+
+    /// The container and its drive.
+    pub fn container(&self) -> Container {
+        Container {
+            radius: self.system.container_radius,
+            amplitude: self.drive.amplitude,
+            period: self.drive.period,
+        }
+    }
+
+    /// `disks` in this container at time zero, with this file's time step.
+    pub fn world(&self, disks: Disks) -> World {
+        World::new(disks, self.container(), self.time_step())
     }
 
     /// Filling fraction `N (σ/2)² / R²`.

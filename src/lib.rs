@@ -18,14 +18,14 @@
 //! ## Using the engine
 //! ```
 //! use swirl::config::Config;
-//! use swirl::init::random_positions;
-//! use swirl::state::{Disks, World};
-//! use swirl::step::Stepper;
+//! use swirl::protocol::init::random_positions;
+//! use swirl::engine::state::{Disks, World};
+//! use swirl::engine::step::Stepper;
 //!
 //! let config = Config::default(); // the paper's dry state point A = 7, P = 120
 //! let disks = Disks::at_rest(random_positions(&config).unwrap(), 1.0, 1.0);
-//! let mut world = World::new(&config, disks);
-//! let mut stepper = Stepper::new(&config);
+//! let mut world = config.world(disks);
+//! let mut stepper = config.stepper();
 //! stepper.prepare(&mut world);
 //! for _ in 0..1000 {
 //!     stepper.step(&mut world);
@@ -35,26 +35,17 @@
 //! assert!(world.disks.kinetic_energy() > 0.0);
 //! ```
 
+// Layers, lowest first: `engine` (state, contact laws, forces, neighbours, the step) knows
+// nothing above it; `analysis` measures states; `config` is the input format and builds
+// the engine's types; `protocol` runs one state point; `study` runs many; `validation`
+// checks the engine against theory; `bench` measures its speed; `io` reads and writes files.
+pub mod analysis;
 pub mod bench;
-pub mod checkpoint;
-pub mod checksum;
 pub mod config;
-pub mod contact;
-pub mod health;
-pub mod history;
-pub mod init;
+pub mod engine;
 pub mod io;
-pub mod neighbors;
-pub mod order;
-pub mod pair_pass;
-pub mod run;
-pub mod scenario;
-pub mod sensitivity;
-pub mod state;
-pub mod step;
+pub mod protocol;
 pub mod study;
-pub mod study_plot;
-pub mod sweep;
 pub mod validation;
 
 /// A 2D vector of the plane of the disks.

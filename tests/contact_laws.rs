@@ -2,37 +2,27 @@
 
 use approx::assert_relative_eq;
 use proptest::prelude::*;
-use swirl::config::{Config, ContactModel, NormalLaw};
-use swirl::contact::*;
+use swirl::config::{Config, NormalLaw};
+use swirl::engine::contact::*;
 use swirl::Vec2;
 
-fn paper_pair_laws(wet: bool) -> PairLaws {
-    let c = Config::default();
-    PairLaws {
-        contact: SpringDashpot::new(&c.particle, &c.contact),
-        bridge: wet.then_some(BridgeLaw {
-            strength: c.capillary.strength,
-            rupture_distance: c.capillary.rupture_distance,
-        }),
-    }
+fn paper_pair_laws(wet: bool) -> ContactModel {
+    let mut c = Config::default();
+    c.capillary.wet = wet;
+    c.pair_model()
 }
 
-fn wall_law(clamp: bool) -> SpringDashpot {
-    let c = Config::default();
-    SpringDashpot::new(
-        &c.wall,
-        &ContactModel {
-            normal_law: NormalLaw::Hertz,
-            clamp_normal: clamp,
-        },
-    )
+fn wall_law(clamp: bool) -> ContactModel {
+    let mut c = Config::default();
+    c.contact.clamp_normal = clamp;
+    c.wall_model()
 }
 
 const DT: f64 = 4.443882e-5;
 
 #[test]
 fn hertz_normal_force_at_rest_is_k_delta_to_the_three_halves() {
-    let law = paper_pair_laws(false).contact;
+    let law = paper_pair_laws(false).spring_dashpot;
     let delta: f64 = 1e-3;
     let f = normal_force(&law, law.contact_factor(delta, 1.0), delta, 0.0, 0.5);
     // sqrt(δ/d) k_n δ with d = 1; exact up to rounding.
@@ -42,13 +32,9 @@ fn hertz_normal_force_at_rest_is_k_delta_to_the_three_halves() {
 #[test]
 fn linear_normal_law_has_no_square_root_factor() {
     let c = Config::default();
-    let law = SpringDashpot::new(
-        &c.particle,
-        &ContactModel {
-            normal_law: NormalLaw::Linear,
-            clamp_normal: false,
-        },
-    );
+    let mut c = c;
+    c.contact.normal_law = NormalLaw::Linear;
+    let law = c.spring_dashpot(&c.particle);
     assert_eq!(law.contact_factor(1e-3, 1.0), 1.0);
     assert_relative_eq!(
         normal_force(&law, 1.0, 1e-3, -2.0, 0.5),
@@ -59,8 +45,8 @@ fn linear_normal_law_has_no_square_root_factor() {
 
 #[test]
 fn normal_damping_repels_on_approach_and_can_attract_on_separation_unless_clamped() {
-    let free = wall_law(false);
-    let clamped = wall_law(true);
+    let free = wall_law(false).spring_dashpot;
+    let clamped = wall_law(true).spring_dashpot;
     let delta = 1e-6;
     let factor = free.contact_factor(delta, 1.0);
     // Approaching (u_n < 0): damping adds repulsion.
@@ -75,7 +61,7 @@ fn normal_damping_repels_on_approach_and_can_attract_on_separation_unless_clampe
 
 #[test]
 fn tangential_spring_sticks_below_the_coulomb_limit() {
-    let law = paper_pair_laws(false).contact;
+    let law = paper_pair_laws(false).spring_dashpot;
     let out = tangential_force(&law, 0.01, 0.0, 1e-3, 0.5, 10.0, DT);
     assert!(!out.sliding);
     assert_relative_eq!(out.shear_displacement, 1e-3 * DT, max_relative = 1e-15);
@@ -88,7 +74,7 @@ fn tangential_spring_sticks_below_the_coulomb_limit() {
 
 #[test]
 fn tangential_force_is_truncated_at_mu_times_the_whole_normal_force() {
-    let law = wall_law(false);
+    let law = wall_law(false).spring_dashpot;
     let f_n = -2.0; // an attractive normal force still limits friction by |F_n|
     let out = tangential_force(&law, 0.01, 1.0, 0.5, 1.0, f_n, DT);
     assert!(out.sliding);
@@ -140,6 +126,7 @@ fn separated_dry_pair_feels_nothing_and_forgets_its_shear() {
     let history = PairHistory {
         shear_displacement: 1e-4,
         bridge: false,
+        contact: true,
     };
     let out = pair_interaction(&laws, &pair, history, DT);
     assert_eq!(out.force_on_i.norm(), 0.0);
@@ -184,6 +171,7 @@ fn live_bridge_pulls_a_separated_pair_together_along_the_line_of_centres() {
     let live = PairHistory {
         shear_displacement: 0.0,
         bridge: true,
+        contact: false,
     };
     let out = pair_interaction(&laws, &pair, live, DT);
     assert_relative_eq!(out.force_on_i.y, -10.0, max_relative = 1e-15);
@@ -266,7 +254,11 @@ proptest! {
     #[test]
     fn pair_forces_obey_newtons_third_law(pair in kinematics(), shear in -1e-3f64..1e-3, wet: bool) {
         let laws = paper_pair_laws(wet);
-        let history = PairHistory { shear_displacement: shear, bridge: wet };
+        let history = PairHistory {
+            shear_displacement: shear,
+            bridge: wet,
+            contact: true,
+        };
         let ij = pair_interaction(&laws, &pair, history, DT);
         let swapped = PairKinematics {
             separation: -pair.separation,
@@ -291,7 +283,7 @@ proptest! {
         f_n in -50.0f64..500.0,
         wall: bool,
     ) {
-        let law = if wall { wall_law(false) } else { paper_pair_laws(false).contact };
+        let law = if wall { wall_law(false) } else { paper_pair_laws(false) }.spring_dashpot;
         let m_eff = if wall { 1.0 } else { 0.5 };
         let out = tangential_force(&law, factor, shear, slip, m_eff, f_n, DT);
         let limit = law.friction * f_n.abs();

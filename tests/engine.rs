@@ -4,13 +4,12 @@ mod common;
 
 use approx::assert_relative_eq;
 use swirl::config::Config;
-use swirl::init::random_positions;
-use swirl::state::Container;
+use swirl::protocol::init::random_positions;
 use swirl::Vec2;
 
 #[test]
 fn container_starts_at_zero_a_and_moves_with_the_derivative_of_its_position() {
-    let c = Container::new(&Config::default());
+    let c = Config::default().container();
     assert_eq!(c.centre(0.0), Vec2::new(0.0, 7.0));
     // Central difference, h = 1e-4: error ~ h² |r'''| / 6 ≈ 2e-11 here.
     for t in [0.0, 13.0, 61.5, 119.0] {
@@ -61,7 +60,7 @@ fn disks_at_rest_in_a_resting_container_stay_exactly_at_rest() {
 
 /// Two free disks meeting head-on at relative speed `v`; returns the relative velocity along
 /// the line of centres after the encounter and the largest gap reached.
-fn head_on(config: &mut Config, v: f64, steps: u64) -> (f64, f64, swirl::state::World) {
+fn head_on(config: &mut Config, v: f64, steps: u64) -> (f64, f64, swirl::engine::state::World) {
     let (mut world, mut stepper) =
         common::still_container(config, vec![Vec2::new(-0.51, 0.0), Vec2::new(0.51, 0.0)]);
     world.disks.velocity[0] = Vec2::new(0.5 * v, 0.0);
@@ -121,4 +120,76 @@ fn dry_pair_rebounds_with_the_viscoelastic_restitution() {
     let mut config = Config::default();
     let (rel, _, _) = head_on(&mut config, 1.0, 2000);
     assert_relative_eq!(rel, 0.9886093, epsilon = 2e-4);
+}
+
+/// A disk larger than the configured diameter reaches its neighbours from further away: the
+/// Verlet list's range follows the largest disk of the world, not `system.disk_diameter`.
+/// (Before, the list cutoff was `1.0 + skin`, and this contact at centre distance 1.45 was
+/// never seen: no force, not even a lost history.)
+#[test]
+fn a_large_disk_finds_a_neighbour_beyond_the_configured_diameter() {
+    let mut config = Config::default();
+    config.bottom.damping = 0.0; // only the contact force acts on disks at rest
+    let centre = config.container().centre(0.0);
+    let positions = vec![centre, centre + Vec2::new(1.45, 0.0)];
+    let mut disks = swirl::engine::state::Disks::at_rest(positions, 1.0, 1.0);
+    disks.diameter[0] = 2.0;
+    disks.mass[0] = 4.0;
+    let mut world = config.world(disks);
+    let mut stepper = config.stepper();
+    stepper.prepare(&mut world);
+    // Contact distance (2 + 1)/2 = 1.5: overlap 0.05, d = 1.5, Hertz force
+    // sqrt(δ/d) k_n δ on disk 1 along +x (the disks are at rest, no dashpot).
+    assert_eq!(stepper.stats.contacts, 1);
+    let expected = (0.05f64 / 1.5).sqrt() * config.particle.normal_stiffness * 0.05;
+    // δ = 1.5 − 1.45 carries the rounding of the positions (~1e-15 relative to 1.45,
+    // ~3e-14 relative to δ), and the factor 3/2 of that in F.
+    assert_relative_eq!(world.disks.force[1].x, expected, max_relative = 1e-12);
+    assert_relative_eq!(world.disks.force[0].x, -expected, max_relative = 1e-12);
+}
+
+/// Two disks collide once and fly apart: the step statistics report one contact made and
+/// one broken, and for wet disks one bridge formed (at the touch) and one ruptured (beyond
+/// `r_crit`); an impact with a large tangential speed slides.
+#[test]
+fn step_statistics_count_one_collision_as_one_of_each_event() {
+    for wet in [false, true] {
+        let mut config = Config::default();
+        config.drive.amplitude = 0.0;
+        config.bottom.damping = 0.0;
+        config.capillary.wet = wet;
+        let centre = config.container().centre(0.0);
+        let positions = vec![centre - Vec2::new(0.6, 0.0), centre + Vec2::new(0.6, 0.0)];
+        let mut disks = swirl::engine::state::Disks::at_rest(positions, 1.0, 1.0);
+        // Relative speed 10 along x and 8 across: the kinetic energy of the relative motion,
+        // 0.5 m_eff |u|² = 41, is far above the bridge's work C r_crit = 1, so it cannot hold
+        // them. With u_t ≠ 0 every impact starts sliding: the trial force k_t u_t t grows
+        // linearly in the time since the touch, the Hertz limit μ k_n (u_n t)^{3/2}/sqrt(d)
+        // only as t^{3/2}.
+        disks.velocity[0] = Vec2::new(5.0, 4.0);
+        disks.velocity[1] = Vec2::new(-5.0, -4.0);
+        let mut world = config.world(disks);
+        let mut stepper = config.stepper();
+        stepper.prepare(&mut world);
+        let (mut made, mut broken, mut formed, mut ruptured, mut slid) = (0, 0, 0, 0, 0);
+        for _ in 0..20_000 {
+            stepper.step(&mut world);
+            let s = stepper.stats;
+            made += s.contacts_made;
+            broken += s.contacts_broken;
+            formed += s.bridges_formed;
+            ruptured += s.bridges_ruptured;
+            slid += s.sliding;
+        }
+        let gap = (world.disks.position[0] - world.disks.position[1]).norm() - 1.0;
+        assert!(
+            gap > 0.2,
+            "wet = {wet}: the disks separated beyond r_crit (gap {gap})"
+        );
+        assert_eq!((made, broken), (1, 1), "wet = {wet}");
+        let bridges = if wet { (1, 1) } else { (0, 0) };
+        assert_eq!((formed, ruptured), bridges, "wet = {wet}");
+        assert!(slid > 0, "wet = {wet}: the contact slid");
+        assert_eq!(stepper.stats.contacts, 0);
+    }
 }

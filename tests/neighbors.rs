@@ -5,7 +5,7 @@ mod common;
 
 use proptest::prelude::*;
 use swirl::config::Config;
-use swirl::neighbors::{pairs_within_brute_force, CellGrid};
+use swirl::engine::neighbors::{pairs_within_brute_force, CellGrid};
 use swirl::Vec2;
 
 proptest! {

@@ -1,8 +1,8 @@
 //! q6 values of MODEL.md and VALIDATION.md §6, and the classification rule.
 
 use approx::assert_relative_eq;
+use swirl::analysis::order::{classify, fractions, q6_of_bonds, OrderAnalysis, OrderClass};
 use swirl::config::Order;
-use swirl::order::{classify, fractions, q6_of_bonds, OrderAnalysis, OrderClass};
 use swirl::Vec2;
 
 fn star(bonds: usize, first_angle_deg: f64) -> Vec<Vec2> {

@@ -1,36 +1,28 @@
-//! The fast pair pass (`src/pair_pass.rs`) is the scalar pair law, bit for bit: lane by lane
+//! The fast pair pass (`src/engine/forces/pair_pass.rs`) is the scalar pair law, bit for bit: lane by lane
 //! against `pair_interaction`, and as a whole pass against the plain loop over the list.
 
 use proptest::prelude::*;
-use swirl::config::{Config, ContactModel, NormalLaw};
-use swirl::contact::*;
-use swirl::history::PairEntry;
-use swirl::pair_pass::{evaluate_one, PairPass};
-use swirl::state::Disks;
-use swirl::step::ForceStats;
+use swirl::config::{Config, NormalLaw};
+use swirl::engine::contact::*;
+use swirl::engine::forces::pair_pass::{evaluate_one, PairPass};
+use swirl::engine::history::PairEntry;
+use swirl::engine::state::Disks;
+use swirl::engine::stats::StepStats;
 use swirl::Vec2;
 
 const DT: f64 = 4.443882e-5;
 
-fn laws(hertz: bool, clamp: bool, wet: bool) -> PairLaws {
-    let c = Config::default();
-    let model = ContactModel {
-        normal_law: if hertz {
-            NormalLaw::Hertz
-        } else {
-            NormalLaw::Linear
-        },
-        clamp_normal: clamp,
+fn laws(hertz: bool, clamp: bool, wet: bool) -> ContactModel {
+    let mut c = Config::default();
+    c.contact.normal_law = if hertz {
+        NormalLaw::Hertz
+    } else {
+        NormalLaw::Linear
     };
-    let mut particle = c.particle;
-    particle.tangential_damping = 30.0; // exercise the tangential dashpot too
-    PairLaws {
-        contact: SpringDashpot::new(&particle, &model),
-        bridge: wet.then_some(BridgeLaw {
-            strength: c.capillary.strength,
-            rupture_distance: c.capillary.rupture_distance,
-        }),
-    }
+    c.contact.clamp_normal = clamp;
+    c.particle.tangential_damping = 30.0; // exercise the tangential dashpot too
+    c.capillary.wet = wet;
+    c.pair_model()
 }
 
 fn same(a: f64, b: f64) -> bool {
@@ -63,6 +55,7 @@ fn pair_strategy() -> impl Strategy<Value = (PairKinematics, PairHistory)> {
             let history = PairHistory {
                 shear_displacement: shear,
                 bridge,
+                contact: false,
             };
             (pair, history)
         })
@@ -92,12 +85,12 @@ proptest! {
 
 /// The plain loop the pass replaces: every candidate in key order through the scalar law.
 fn reference_pass(
-    laws: &PairLaws,
+    laws: &ContactModel,
     entries: &mut [PairEntry],
     disks: &mut Disks,
     dt: f64,
-) -> ForceStats {
-    let mut stats = ForceStats::default();
+) -> StepStats {
+    let mut stats = StepStats::default();
     let d = disks;
     for entry in entries.iter_mut() {
         let (i, j) = (entry.lo as usize, entry.hi as usize);
@@ -105,6 +98,8 @@ fn reference_pass(
         let contact_distance = 0.5 * (d.diameter[i] + d.diameter[j]);
         let limit = contact_distance + laws.reach();
         if separation.norm_squared() > limit * limit {
+            stats.contacts_broken += usize::from(entry.history.contact);
+            stats.bridges_ruptured += usize::from(entry.history.bridge);
             entry.history = PairHistory::default();
             continue;
         }
@@ -126,7 +121,13 @@ fn reference_pass(
             stats.contacts += 1;
             stats.max_pair_overlap = stats.max_pair_overlap.max(out.overlap / contact_distance);
         }
-        stats.bridges += usize::from(out.history.bridge);
+        stats.sliding += usize::from(out.sliding);
+        let (before, after) = (entry.history, out.history);
+        stats.contacts_made += usize::from(after.contact && !before.contact);
+        stats.contacts_broken += usize::from(!after.contact && before.contact);
+        stats.bridges += usize::from(after.bridge);
+        stats.bridges_formed += usize::from(after.bridge && !before.bridge);
+        stats.bridges_ruptured += usize::from(!after.bridge && before.bridge);
         entry.history = out.history;
     }
     stats
@@ -142,6 +143,7 @@ proptest! {
         seed_motion in prop::collection::vec((-2.0..2.0f64, -2.0..2.0f64, -5.0..5.0f64), 300),
         shear in prop::collection::vec(prop_oneof![Just(0.0), -1e-3..1e-3f64], 3000),
         bridge in prop::collection::vec(any::<bool>(), 3000),
+        contact in prop::collection::vec(any::<bool>(), 3000),
         hertz in any::<bool>(),
         clamp in any::<bool>(),
         wet in any::<bool>(),
@@ -156,7 +158,7 @@ proptest! {
             disks.diameter[i] = 0.9 + 0.2 * (i % 3) as f64 / 2.0;
             disks.mass[i] = 1.0 + 0.5 * (i % 2) as f64;
         }
-        let pairs = swirl::neighbors::pairs_within_brute_force(&disks.position, 1.3 + laws.reach());
+        let pairs = swirl::engine::neighbors::pairs_within_brute_force(&disks.position, 1.3 + laws.reach());
         let mut entries: Vec<PairEntry> = pairs
             .iter()
             .enumerate()
@@ -166,6 +168,7 @@ proptest! {
                 history: PairHistory {
                     shear_displacement: shear[k % shear.len()],
                     bridge: bridge[k % bridge.len()],
+                    contact: contact[k % contact.len()],
                 },
             })
             .collect();
@@ -176,7 +179,7 @@ proptest! {
         let mut expected_disks = disks.clone();
         let expected = reference_pass(&laws, &mut expected_entries, &mut expected_disks, DT);
 
-        let mut stats = ForceStats::default();
+        let mut stats = StepStats::default();
         pass.run(&laws, &mut entries, &mut disks, DT, true, &mut stats);
         prop_assert_eq!(stats, expected);
         for i in 0..n {
@@ -187,6 +190,7 @@ proptest! {
         for (a, b) in entries.iter().zip(&expected_entries) {
             prop_assert!(same(a.history.shear_displacement, b.history.shear_displacement));
             prop_assert_eq!(a.history.bridge, b.history.bridge);
+            prop_assert_eq!(a.history.contact, b.history.contact);
         }
     }
 }

@@ -8,12 +8,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
-use swirl::checkpoint;
 use swirl::config::Config;
-use swirl::init::random_positions;
+use swirl::engine::state::Disks;
 use swirl::io::xyz;
-use swirl::run::{run, Observer, RunControl, RunOutcome, RunProgress, Sample};
-use swirl::state::Disks;
+use swirl::protocol::checkpoint;
+use swirl::protocol::init::random_positions;
+use swirl::protocol::run::{run, Observer, RunControl, RunOutcome, RunProgress, Sample};
 
 mod common;
 use common::swirl;
@@ -134,9 +134,9 @@ fn valid_config_text() -> String {
 fn valid_xyz_text() -> String {
     let config = Config::default();
     let disks = Disks::at_rest(random_positions(&config).unwrap(), 1.0, 1.0);
-    let world = swirl::state::World::new(&config, disks);
-    let orders =
-        swirl::order::OrderAnalysis::default().analyze(&world.disks.position, &config.order);
+    let world = config.world(disks);
+    let orders = swirl::analysis::order::OrderAnalysis::default()
+        .analyze(&world.disks.position, &config.order);
     xyz::write_frame(&world, &orders)
 }
 
@@ -281,8 +281,14 @@ fn short_config() -> Config {
         .unwrap()
 }
 
-fn finish(progress: RunProgress) -> swirl::run::RunSummary {
-    match run(progress, &mut swirl::run::Silent, RunControl::default()).unwrap() {
+fn finish(progress: RunProgress) -> swirl::protocol::run::RunSummary {
+    match run(
+        progress,
+        &mut swirl::protocol::run::Silent,
+        RunControl::default(),
+    )
+    .unwrap()
+    {
         RunOutcome::Finished(s) => *s,
         other => panic!("did not finish: {other:?}"),
     }
@@ -409,6 +415,9 @@ fn checksum_of(stdout: &[u8]) -> String {
 
 /// Every file a run leaves behind is complete and readable.
 fn check_files_complete(dir: &Path) {
+    let columns = swirl::protocol::run_folder::SERIES_HEADER
+        .split(',')
+        .count();
     for entry in std::fs::read_dir(dir).unwrap().flatten() {
         let path = entry.path();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
@@ -425,7 +434,7 @@ fn check_files_complete(dir: &Path) {
                 let text = String::from_utf8(bytes).unwrap();
                 assert!(text.ends_with('\n'), "{name} ends mid-line");
                 for line in text.lines() {
-                    assert_eq!(line.split(',').count(), 10, "{name}: {line}");
+                    assert_eq!(line.split(',').count(), columns, "{name}: {line}");
                 }
             }
             Some("xyz") => {

@@ -3,9 +3,9 @@
 mod common;
 
 use swirl::config::Config;
-use swirl::init::random_positions;
-use swirl::run::{run_state_point, Silent};
-use swirl::state::Disks;
+use swirl::engine::state::Disks;
+use swirl::protocol::init::random_positions;
+use swirl::protocol::run::{run_state_point, Silent};
 
 fn quick() -> Config {
     let mut c = Config::default();
@@ -15,7 +15,7 @@ fn quick() -> Config {
     c
 }
 
-fn run(config: &Config) -> swirl::run::RunSummary {
+fn run(config: &Config) -> swirl::protocol::run::RunSummary {
     let positions = random_positions(config).unwrap();
     let disks = Disks::at_rest(positions, 1.0, 1.0);
     run_state_point(config, disks, "random", &mut Silent).unwrap()

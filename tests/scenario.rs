@@ -1,8 +1,8 @@
 //! The benchmark systems are what their names say (the benches and `swirl bench` build them
 //! with this same code, `src/scenario.rs`).
 
-use swirl::order::{fractions, OrderAnalysis};
-use swirl::scenario::{contacts_per_disk, Scenario};
+use swirl::analysis::order::{fractions, OrderAnalysis};
+use swirl::bench::scenario::{contacts_per_disk, Scenario};
 
 #[test]
 fn random_start_is_a_still_gas_of_250_disks() {

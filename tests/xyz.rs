@@ -3,9 +3,9 @@
 
 mod common;
 
+use swirl::analysis::order::OrderAnalysis;
 use swirl::config::Config;
 use swirl::io::xyz::{read_frame, write_frame};
-use swirl::order::OrderAnalysis;
 
 #[test]
 fn written_frames_read_back_positions_velocities_and_spins() {

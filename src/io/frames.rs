@@ -4,7 +4,7 @@
 //! A frame cut short by a kill is ignored when read, and a frame written twice (a run
 //! continued from a checkpoint repeats the steps after it, bit for bit) is read once.
 
-use crate::state::World;
+use crate::engine::state::World;
 use crate::Vec2;
 use std::fmt::Write as _;
 

@@ -1,7 +1,7 @@
 //! A LAMMPS data file of the disks (`atom_style sphere`, 2D), so the peer engine can start
 //! from exactly the same state (`benches/lammps/`).
 
-use crate::state::World;
+use crate::engine::state::World;
 use std::f64::consts::PI;
 use std::fmt::Write;
 

@@ -1,8 +1,8 @@
 //! PNG pictures of a frame in the paper's colours: hexagonal green, square red, disordered
 //! black, the container's outline drawn.
 
-use crate::order::{DiskOrder, OrderClass};
-use crate::state::World;
+use crate::analysis::order::{DiskOrder, OrderClass};
+use crate::engine::state::World;
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
 
 /// Render the frame as PNG bytes, `size` pixels square, centred on the container.

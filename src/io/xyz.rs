@@ -1,7 +1,7 @@
 //! Extended XYZ snapshots, as OVITO and ASE read and write them.
 
-use crate::order::DiskOrder;
-use crate::state::World;
+use crate::analysis::order::DiskOrder;
+use crate::engine::state::World;
 use crate::Vec2;
 use std::fmt::Write as _;
 

@@ -3,8 +3,8 @@
 //! call this code.
 
 use crate::config::{Config, NormalLaw};
-use crate::state::{Disks, World};
-use crate::step::Stepper;
+use crate::engine::state::{Disks, World};
+use crate::engine::step::Stepper;
 use crate::Vec2;
 
 /// Radius of the resting container used for impacts: so large that the wall is flat over a
@@ -147,8 +147,8 @@ pub fn run_impact(setup: &ImpactSetup) -> ImpactOutcome {
     let mut disks = Disks::at_rest(positions, sigma, config.system.disk_mass);
     disks.velocity = velocities;
     disks.spin[0] = setup.spin;
-    let mut world = World::new(&config, disks);
-    let mut stepper = Stepper::new(&config);
+    let mut world = config.world(disks);
+    let mut stepper = config.stepper();
     stepper.prepare(&mut world);
 
     let overlap = |w: &World| -> (f64, f64) {
@@ -198,7 +198,7 @@ pub fn run_impact(setup: &ImpactSetup) -> ImpactOutcome {
         let t = world.time();
         max_overlap = max_overlap.max(delta);
         let force_on = delta > 0.0 && (!contact.clamped || end_function(delta, rate) > 0.0);
-        slid |= delta > 0.0 && step_slid(&stepper, &world, &setup.target);
+        slid |= delta > 0.0 && step_slid(&stepper, &setup.target);
         if force_on {
             contact_steps += 1;
             last_force = Some((t, end_function(delta, rate)));
@@ -243,24 +243,13 @@ pub fn run_impact(setup: &ImpactSetup) -> ImpactOutcome {
     }
 }
 
-/// Whether the current step's tangential force sits at the Coulomb limit: the stored shear
-/// was rescaled, which the engine reports through the force ratio `|F_t| = μ |F_n|`.
-fn step_slid(stepper: &Stepper, world: &World, target: &Target) -> bool {
-    let d = &world.disks;
-    let (n, mu) = match target {
-        Target::Wall => (
-            -d.position[0] / d.position[0].norm(),
-            stepper.wall_law.friction,
-        ),
-        Target::Disk => {
-            let s = d.position[0] - d.position[1];
-            (s / s.norm(), stepper.pair_laws.contact.friction)
-        }
-    };
-    let f = d.force[0];
-    let f_n = f.dot(&n);
-    let f_t = f.x * n.y - f.y * n.x;
-    f_n > 0.0 && (f_t.abs() - mu * f_n).abs() <= 1e-12 * f_n.abs()
+/// Whether the current step's tangential force sits at the Coulomb limit, as the step
+/// statistics report it.
+fn step_slid(stepper: &Stepper, target: &Target) -> bool {
+    match target {
+        Target::Wall => stepper.stats.wall_sliding > 0,
+        Target::Disk => stepper.stats.sliding > 0,
+    }
 }
 
 /// The normal law's name as `swirl collide` spells it.

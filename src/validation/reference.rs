@@ -5,7 +5,7 @@
 //! All impacts are written in the overlap `δ(t)` of one contact with effective mass `m`:
 //! `m δ'' = −F`, `δ(0) = 0`, `δ'(0) = v`, with the repulsive normal force
 //! `F = f(δ) (k δ + γ m δ')`, `f = sqrt(δ/d)` (Hertz) or 1 (linear), the engine's law
-//! (`src/contact/normal.rs`) with `δ' = −u_n`.
+//! (`src/engine/contact/normal.rs`) with `δ' = −u_n`.
 
 use crate::config::NormalLaw;
 use ode_solvers::{Dop853, OutputType, System, Vector2};

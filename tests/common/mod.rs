@@ -2,9 +2,9 @@
 #![allow(dead_code)]
 
 use swirl::config::Config;
-use swirl::init::random_positions;
-use swirl::state::{Disks, World};
-use swirl::step::Stepper;
+use swirl::engine::state::{Disks, World};
+use swirl::engine::step::Stepper;
+use swirl::protocol::init::random_positions;
 use swirl::Vec2;
 
 /// A resting container (A = 0) without bottom drag, holding the given disks at rest.
@@ -13,8 +13,8 @@ pub fn still_container(config: &mut Config, positions: Vec<Vec2>) -> (World, Ste
     config.bottom.damping = 0.0;
     config.system.disks = positions.len();
     let disks = Disks::at_rest(positions, 1.0, 1.0);
-    let mut world = World::new(config, disks);
-    let mut stepper = Stepper::new(config);
+    let mut world = config.world(disks);
+    let mut stepper = config.stepper();
     stepper.prepare(&mut world);
     (world, stepper)
 }
@@ -22,7 +22,7 @@ pub fn still_container(config: &mut Config, positions: Vec<Vec2>) -> (World, Ste
 /// The default state point from its random start, ready to step.
 pub fn default_start(config: &Config) -> (World, Stepper) {
     let positions = random_positions(config).expect("the default state point can be placed");
-    swirl::init::prepared_at_rest(config, positions)
+    swirl::protocol::init::prepared_at_rest(config, positions)
 }
 
 /// Run the `swirl` binary of this build with `args`.

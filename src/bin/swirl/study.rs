@@ -1,7 +1,7 @@
 //! `swirl sweep`, `swirl merge`, `swirl plot` and `swirl sensitivity`: studies of many state
 //! points, on one machine or as the shards of a Slurm job array.
 
-use super::{effective_config, random_start, run_in_folder, SweepArgs};
+use super::{effective_config, SweepArgs};
 use super::{MergeArgs, PlotArgs, SensitivityArgs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fs;
@@ -11,7 +11,10 @@ use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use swirl::config::Config;
 use swirl::io::atomic::write_atomic;
-use swirl::run::RunSummary;
+use swirl::protocol::run::RunSummary;
+use swirl::study::point::{
+    estimated_core_hours, run_point, NS_PER_PARTICLE_STEP_DRY, NS_PER_PARTICLE_STEP_WET,
+};
 use swirl::study::{self, Fidelity, Plan, ResultRow, SweepFile};
 
 /// One finished point in sweep.json: only what does not depend on the machine.
@@ -19,8 +22,8 @@ use swirl::study::{self, Fidelity, Plan, ResultRow, SweepFile};
 struct SweepResult<'a> {
     point: &'a [String],
     folder: String,
-    f_hex: swirl::run::Estimate,
-    f_sq: swirl::run::Estimate,
+    f_hex: swirl::protocol::run::Estimate,
+    f_sq: swirl::protocol::run::Estimate,
     steps: u64,
     checksum: String,
 }
@@ -81,7 +84,6 @@ fn sweep_plan(args: &SweepArgs) -> Result<(Plan, Option<SweepFile>), String> {
 }
 
 pub fn sweep(args: SweepArgs) -> Result<(), String> {
-    use swirl::checkpoint;
     let (plan, file) = sweep_plan(&args)?;
     // A --set of a key the grid varies would silently replace the point's own value.
     for item in &args.config.set {
@@ -133,24 +135,18 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
         .map(|&i| study::particle_steps(&configs[i]))
         .sum();
     let wet = chosen.iter().filter(|&&i| configs[i].capillary.wet).count();
+    let chosen_configs: Vec<&Config> = chosen.iter().map(|&i| &configs[i]).collect();
     eprintln!(
         "{}: {} of {} points at {} fidelity, {:.2e} particle-steps (about {:.2} core-hours \
-         at 9 ns per dry and 26 ns per wet particle-step; {wet} wet)",
+         at {} ns per dry and {} ns per wet particle-step; {wet} wet)",
         plan.title,
         chosen.len(),
         plan.points.len(),
         plan.fidelity.name(),
         cost,
-        chosen
-            .iter()
-            .map(|&i| study::particle_steps(&configs[i])
-                * if configs[i].capillary.wet {
-                    26e-9
-                } else {
-                    9e-9
-                })
-            .sum::<f64>()
-            / 3600.0
+        estimated_core_hours(&chosen_configs),
+        NS_PER_PARTICLE_STEP_DRY,
+        NS_PER_PARTICLE_STEP_WET,
     );
 
     let stop = Arc::new(AtomicBool::new(false));
@@ -178,65 +174,26 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
     let log = Mutex::new(());
     let folder = |i: usize| args.out.join("points").join(&plan.points[i].name);
     let hint = "run the same swirl sweep command again (finished points are kept)";
-    let results = swirl::sweep::run_parallel(&chosen, jobs, |&i| -> Result<RunSummary, String> {
-        let point = &plan.points[i];
-        let config = &configs[i];
-        let dir = folder(i);
-        let report = |what: &str, s: &RunSummary| {
-            let _guard = log.lock();
-            bar.inc(1);
-            bar.suspend(|| {
-                eprintln!(
-                    "{what} {}: f_hex = {:.3}, f_sq = {:.3} ({:.0} s)",
-                    point.name, s.f_hex.mean, s.f_sq.mean, s.wall_time_seconds
-                )
-            });
-        };
-        // A finished point is a summary.json for the same configuration: keep it. One that
-        // differs only in the classification is reclassified from its kept frames.
-        if let Ok(text) = fs::read_to_string(dir.join("summary.json")) {
-            if let Ok(summary) = serde_json::from_str::<RunSummary>(&text) {
-                if summary.config == *config {
-                    report("kept", &summary);
-                    return Ok(summary);
-                }
-                let frames = fs::read_to_string(dir.join("frames.txt")).unwrap_or_default();
-                if let Some(new) = study::reclassify(&summary, config, &frames) {
-                    let json = serde_json::to_string_pretty(&new).expect("summary serialises");
-                    write_atomic(
-                        &dir.join("config.toml"),
-                        super::describe_config(config).as_bytes(),
+    let results =
+        swirl::study::runner::run_parallel(&chosen, jobs, |&i| -> Result<RunSummary, String> {
+            let point = &plan.points[i];
+            let config = &configs[i];
+            let dir = folder(i);
+            let report = |what: &str, s: &RunSummary| {
+                let _guard = log.lock();
+                bar.inc(1);
+                bar.suspend(|| {
+                    eprintln!(
+                        "{what} {}: f_hex = {:.3}, f_sq = {:.3} ({:.0} s)",
+                        point.name, s.f_hex.mean, s.f_sq.mean, s.wall_time_seconds
                     )
-                    .and_then(|()| {
-                        write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())
-                    })
-                    .map_err(|e| format!("point {}: {e}", point.name))?;
-                    report("reclassified", &new);
-                    return Ok(new);
-                }
-            }
-        }
-        let resumed = fs::read(dir.join(checkpoint::FILE_NAME))
-            .ok()
-            .and_then(|b| checkpoint::decode(&b).ok())
-            .filter(|p| p.config == *config);
-        let progress = match resumed {
-            Some(p) => p,
-            None => random_start(config).map_err(|e| format!("point {}: {e}", point.name))?,
-        };
-        let summary = run_in_folder(
-            progress,
-            &dir,
-            true,
-            args.checkpoint_every,
-            &stop,
-            hint,
-            true,
-        )
-        .map_err(|e| format!("point {}: {e}", point.name))?;
-        report("finished", &summary);
-        Ok(summary)
-    })?;
+                });
+            };
+            let (outcome, summary) = run_point(config, &dir, args.checkpoint_every, &stop, hint)
+                .map_err(|e| format!("point {}: {e}", point.name))?;
+            report(outcome.verb(), &summary);
+            Ok(summary)
+        })?;
     bar.finish_and_clear();
 
     let mut finished = Vec::new();
@@ -555,7 +512,7 @@ pub fn plot(args: PlotArgs) -> Result<(), String> {
     }
     let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
     fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let mut files = swirl::study_plot::figures(&spec, &rows, &file.title)?;
+    let mut files = swirl::study::plot::figures(&spec, &rows, &file.title)?;
     if spec.kind == PlotKind::Snapshots {
         files.push(snapshot_panel(&args.dir, &spec, &rows, &file.title)?);
     }
@@ -572,9 +529,9 @@ fn snapshot_panel(
     spec: &swirl::study::PlotSpec,
     rows: &[ResultRow],
     title: &str,
-) -> Result<swirl::study_plot::FigureFile, String> {
-    use swirl::order::{fractions, OrderAnalysis};
-    use swirl::state::{Disks, World};
+) -> Result<swirl::study::plot::FigureFile, String> {
+    use swirl::analysis::order::{fractions, OrderAnalysis};
+    use swirl::engine::state::Disks;
     // The figure's cycles that the runs reached, and each run's last cycle (the paper's
     // "after 100 cycles" is the last snapshot at any fidelity).
     let longest = rows.iter().map(|r| r.cycles).max().unwrap_or(0);
@@ -587,7 +544,7 @@ fn snapshot_panel(
         .collect();
     cycles.sort_unstable();
     cycles.dedup();
-    let mut tiles: Vec<Vec<Option<swirl::study_plot::Tile>>> = Vec::new();
+    let mut tiles: Vec<Vec<Option<swirl::study::plot::Tile>>> = Vec::new();
     for row in rows {
         let point_dir = dir.join("points").join(&row.point);
         let config = point_config(&point_dir)?;
@@ -607,7 +564,7 @@ fn snapshot_panel(
                 config.system.disk_diameter,
                 config.system.disk_mass,
             );
-            let mut world = World::new(&config, disks);
+            let mut world = config.world(disks);
             world.step = cycle * config.steps_per_cycle();
             let png = swirl::io::picture::render_png(&world, &orders, 460)?;
             line.push(Some((
@@ -618,21 +575,21 @@ fn snapshot_panel(
         tiles.push(line);
     }
     let labels: Vec<String> = rows.iter().map(|r| point_label(&r.point)).collect();
-    let svg = swirl::study_plot::snapshot_panel_svg(
+    let svg = swirl::study::plot::snapshot_panel_svg(
         title,
-        &swirl::study_plot::fidelity_line(rows),
+        &swirl::study::plot::fidelity_line(rows),
         &labels,
         &cycles,
         &|r, c| tiles[r][c].clone(),
     );
-    Ok(swirl::study_plot::FigureFile {
+    Ok(swirl::study::plot::FigureFile {
         name: "snapshots.svg".into(),
         contents: svg.into_bytes(),
     })
 }
 
 pub fn sensitivity(args: SensitivityArgs) -> Result<(), String> {
-    use swirl::sensitivity::{score, Classifier, PointFractions};
+    use swirl::study::sensitivity::{score, Classifier, PointFractions};
     let mut classifiers = Vec::new();
     for &cutoff in &args.cutoffs {
         for &window in &args.windows {

@@ -3,8 +3,7 @@
 use super::super::reference::{normal_impact, NormalContact};
 use super::super::CaseReport;
 use crate::config::Config;
-use crate::state::{Disks, World};
-use crate::step::Stepper;
+use crate::engine::state::Disks;
 use crate::Vec2;
 
 fn wet_config() -> Config {
@@ -26,8 +25,8 @@ fn scripted_pair(config: &Config, gaps: &[f64]) -> Vec<(usize, f64, f64)> {
     c.system.disks = 2;
     let x = 0.5 + 0.5 * gaps[0];
     let disks = Disks::at_rest(vec![Vec2::new(-x, 0.0), Vec2::new(x, 0.0)], 1.0, 1.0);
-    let mut world = World::new(&c, disks);
-    let mut stepper = Stepper::new(&c);
+    let mut world = c.world(disks);
+    let mut stepper = c.stepper();
     stepper.prepare(&mut world);
     let dt = world.time_step;
     let speed = 1.0;
@@ -63,8 +62,8 @@ fn wet_impact_captured(config: &Config, v: f64) -> bool {
     c.system.disks = 2;
     let mut disks = Disks::at_rest(vec![Vec2::new(0.0, y), Vec2::new(0.0, -y)], 1.0, 1.0);
     disks.velocity = vec![Vec2::new(0.0, -0.5 * v), Vec2::new(0.0, 0.5 * v)];
-    let mut world = World::new(&c, disks);
-    let mut stepper = Stepper::new(&c);
+    let mut world = c.world(disks);
+    let mut stepper = c.stepper();
     stepper.prepare(&mut world);
     for _ in 0..((0.5 / dt) as u64) {
         stepper.step(&mut world);
@@ -143,8 +142,8 @@ pub fn run(report: &mut CaseReport) {
     one.system.disks = 1;
     let y = -(1e4 - 0.5) - 1e-4;
     let disks = Disks::at_rest(vec![Vec2::new(0.0, y)], 1.0, 1.0);
-    let mut world = World::new(&one, disks);
-    let mut stepper = Stepper::new(&one);
+    let mut world = one.world(disks);
+    let mut stepper = one.stepper();
     stepper.prepare(&mut world);
     let dt = world.time_step;
     let steps = (0.0501 / dt).ceil() as u64;

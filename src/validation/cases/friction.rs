@@ -2,9 +2,8 @@
 
 use super::super::{CaseReport, Figure, Series};
 use crate::config::Config;
-use crate::contact::{tangential_force, wall_contact, SpringDashpot, WallKinematics};
-use crate::state::{Disks, World};
-use crate::step::Stepper;
+use crate::engine::contact::{tangential_force, wall_contact, ContactModel, WallKinematics};
+use crate::engine::state::Disks;
 use crate::Vec2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -18,7 +17,7 @@ const R_BIG: f64 = 1e4;
 /// overlap `δ0`, and the wall moved along x by `s(t)`: the wall contact law alone, with the
 /// engine's step and the disk's rotation locked.
 struct HeldDisk {
-    law: SpringDashpot,
+    law: ContactModel,
     overlap: f64,
     shear: f64,
     dt: f64,
@@ -26,10 +25,11 @@ struct HeldDisk {
 
 impl HeldDisk {
     fn new(config: &Config, load: f64) -> HeldDisk {
-        let law = SpringDashpot::new(&config.wall, &config.contact);
+        let law = config.wall_model();
         // sqrt(δ/d) k_n δ = F_N
-        let overlap =
-            (load * config.system.disk_diameter.sqrt() / law.normal_stiffness).powf(2.0 / 3.0);
+        let overlap = (load * config.system.disk_diameter.sqrt()
+            / law.spring_dashpot.normal_stiffness)
+            .powf(2.0 / 3.0);
         HeldDisk {
             law,
             overlap,
@@ -73,7 +73,7 @@ pub fn run(report: &mut CaseReport) {
     let load = 1.0;
 
     // (a) |F_t| ≤ μ|F_n| on random contact states.
-    let law = SpringDashpot::new(&config.wall, &config.contact);
+    let law = config.spring_dashpot(&config.wall);
     let mut rng = ChaCha8Rng::seed_from_u64(6);
     let mut worst: f64 = 0.0;
     for _ in 0..RANDOM_STATES {
@@ -114,8 +114,8 @@ pub fn run(report: &mut CaseReport) {
     let mut held = HeldDisk::new(&config, load);
     let v = 1e-3;
     let f = held.overlap.sqrt();
-    let k_t = held.law.tangential_stiffness;
-    let gamma_t = held.law.tangential_damping;
+    let k_t = held.law.spring_dashpot.tangential_stiffness;
+    let gamma_t = held.law.spring_dashpot.tangential_damping;
     let xi_c = mu * load / (f * k_t);
     let onset_ref = xi_c - gamma_t * v / k_t;
     let mut worst_stick: f64 = 0.0;
@@ -225,8 +225,8 @@ fn slide_to_roll(report: &mut CaseReport) {
     let y = -(config.system.container_radius - radius + overlap);
     let mut disks = Disks::at_rest(vec![Vec2::new(0.0, y)], 1.0, 1.0);
     disks.velocity[0] = Vec2::new(v0, 0.0);
-    let mut world = World::new(&config, disks);
-    let mut stepper = Stepper::new(&config);
+    let mut world = config.world(disks);
+    let mut stepper = config.stepper();
     stepper.prepare(&mut world);
     let end = (2.0 / world.time_step).round() as u64;
     let mut t_roll = f64::NAN;

@@ -1,12 +1,11 @@
 //! Cases 11 and 12: determinism and the golden swirling runs.
 
 use super::super::CaseReport;
-use crate::checksum::state_checksum;
+use crate::analysis::order::{fractions, OrderAnalysis};
 use crate::config::Config;
-use crate::init::random_positions;
-use crate::order::{fractions, OrderAnalysis};
-use crate::state::{Disks, World};
-use crate::step::Stepper;
+use crate::engine::checksum::state_checksum;
+use crate::engine::state::Disks;
+use crate::protocol::init::random_positions;
 use crate::Vec2;
 use serde_json::{json, Value};
 
@@ -40,8 +39,8 @@ pub fn golden_summary(config: &Config, steps: u64) -> Value {
         1.0,
         1.0,
     );
-    let mut world = World::new(config, disks);
-    let mut stepper = Stepper::new(config);
+    let mut world = config.world(disks);
+    let mut stepper = config.stepper();
     stepper.prepare(&mut world);
     for _ in 0..steps {
         stepper.step(&mut world);

@@ -3,8 +3,8 @@
 use super::super::reference::hertz_elastic;
 use super::super::{CaseReport, Figure, Series};
 use crate::config::Config;
-use crate::state::{Disks, World};
-use crate::step::Stepper;
+use crate::engine::state::{Disks, World};
+use crate::engine::step::Stepper;
 use crate::Vec2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -33,8 +33,8 @@ fn squeezed_world(config: &Config) -> (World, Stepper) {
         1.0,
     );
     disks.velocity = vec![Vec2::new(0.01, 0.004), Vec2::new(-0.006, -0.002)];
-    let mut world = World::new(config, disks);
-    let mut stepper = Stepper::new(config);
+    let mut world = config.world(disks);
+    let mut stepper = config.stepper();
     stepper.prepare(&mut world);
     (world, stepper)
 }
@@ -204,8 +204,8 @@ pub fn run(report: &mut CaseReport) {
         disks.spin[k] = rng.gen_range(-2.0..2.0);
     }
     let p0: Vec2 = disks.velocity.iter().sum();
-    let mut world = World::new(&c, disks);
-    let mut stepper = Stepper::new(&c);
+    let mut world = c.world(disks);
+    let mut stepper = c.stepper();
     stepper.prepare(&mut world);
     let mut contacts = 0;
     for _ in 0..5000 {
@@ -242,8 +242,8 @@ fn collision_gap_error(dt: f64, phase: f64) -> f64 {
     let y = 0.5 * (1.0 + gap);
     let mut disks = Disks::at_rest(vec![Vec2::new(0.0, y), Vec2::new(0.0, -y)], 1.0, 1.0);
     disks.velocity = vec![Vec2::new(0.0, -0.5), Vec2::new(0.0, 0.5)];
-    let mut world = World::new(&c, disks);
-    let mut stepper = Stepper::new(&c);
+    let mut world = c.world(disks);
+    let mut stepper = c.stepper();
     stepper.prepare(&mut world);
     let steps = ((gap + 2.0 * t_c) / dt).round() as u64;
     for _ in 0..steps {

@@ -2,10 +2,9 @@
 
 use super::super::CaseReport;
 use crate::config::Config;
-use crate::init::random_positions;
-use crate::neighbors::{pairs_within_brute_force, CellGrid};
-use crate::state::{Disks, World};
-use crate::step::Stepper;
+use crate::engine::neighbors::{pairs_within_brute_force, CellGrid};
+use crate::engine::state::Disks;
+use crate::protocol::init::random_positions;
 use crate::Vec2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -52,8 +51,8 @@ pub fn run(report: &mut CaseReport) {
         1.0,
         1.0,
     );
-    let mut world = World::new(&config, disks);
-    let mut stepper = Stepper::new(&config);
+    let mut world = config.world(disks);
+    let mut stepper = config.stepper();
     stepper.prepare(&mut world);
     let reach = 1.0 + config.capillary.rupture_distance;
     let mut missed = 0;

@@ -1,9 +1,9 @@
 //! Case 8: the q6 bond order against an independent evaluation of the spherical harmonics.
 
 use super::super::CaseReport;
+use crate::analysis::order::{fractions, q6_of_bonds, OrderAnalysis};
 use crate::config::{Config, Order};
-use crate::init::random_positions;
-use crate::order::{fractions, q6_of_bonds, OrderAnalysis};
+use crate::protocol::init::random_positions;
 use crate::Vec2;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -216,9 +216,9 @@ pub fn run(report: &mut CaseReport) {
             .filter(|&&k| {
                 let class = orders[k].class;
                 if hexagonal {
-                    class == crate::order::OrderClass::Hexagonal
+                    class == crate::analysis::order::OrderClass::Hexagonal
                 } else {
-                    class == crate::order::OrderClass::Square
+                    class == crate::analysis::order::OrderClass::Square
                 }
             })
             .count();

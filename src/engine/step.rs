@@ -6,32 +6,27 @@
 //! §7). Forces are accumulated in a fixed order (pairs by key, then the wall and the bottom
 //! disk by disk), so the same state gives the same bits.
 
-use crate::config::Config;
-use crate::contact::{
-    bottom_drag, wall_contact, BridgeLaw, PairLaws, SpringDashpot, WallKinematics,
-};
-use crate::history::PairEntry;
-use crate::neighbors::{CellGrid, VerletList};
-use crate::pair_pass::PairPass;
-use crate::state::World;
+use crate::engine::contact::{wall_clearance_sq, ContactModel};
+use crate::engine::forces::disk_pass::disk_pass;
+use crate::engine::forces::pair_pass::PairPass;
+use crate::engine::history::PairEntry;
+use crate::engine::neighbors::{CellGrid, VerletList};
+use crate::engine::state::{components, components_mut, World};
+use crate::engine::stats::StepStats;
 use crate::Vec2;
 use std::time::{Duration, Instant};
 
-/// Counters of the last force evaluation.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct ForceStats {
-    /// Disk pairs in contact (`δ > 0`).
-    pub contacts: usize,
-    /// Disks touching the wall.
-    pub wall_contacts: usize,
-    /// Live capillary bridges.
-    pub bridges: usize,
-    /// Largest pair overlap, in units of the contact's diameter.
-    pub max_pair_overlap: f64,
-    /// Largest wall overlap, in units of the disk's diameter.
-    pub max_wall_overlap: f64,
-    /// Disks whose centre lies outside the container.
-    pub outside: usize,
+/// Every law of the model: between disks, at the wall, and per disk.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Laws {
+    /// Disk–disk contacts (with a bridge for wet disks).
+    pub pair: ContactModel,
+    /// Disk–wall contacts (no bridge).
+    pub wall: ContactModel,
+    /// Bottom drag rate `γ_b`.
+    pub bottom_damping: f64,
+    /// Uniform body acceleration `g` (zero in the paper's model).
+    pub body_acceleration: Vec2,
 }
 
 /// Whether a force evaluation advances the contact history. Forces computed to set up a
@@ -46,45 +41,32 @@ pub enum HistoryMode {
 /// `World`.
 #[derive(Debug, Clone)]
 pub struct Stepper {
-    pub pair_laws: PairLaws,
-    pub wall_law: SpringDashpot,
-    pub bottom_damping: f64,
-    /// Uniform body acceleration `g` (zero in the paper's model).
-    pub body_acceleration: Vec2,
+    pub laws: Laws,
     pub verlet: VerletList,
     grid: CellGrid,
     candidates: Vec<(u32, u32)>,
     scratch: Vec<PairEntry>,
     pair_pass: PairPass,
     disk_constants: DiskConstants,
-    pub stats: ForceStats,
+    pub stats: StepStats,
     /// Pairs with history that a rebuild failed to keep (must stay 0).
     pub lost_history: usize,
 }
 
 impl Stepper {
-    pub fn new(config: &Config) -> Stepper {
-        let bridge = config.capillary.wet.then_some(BridgeLaw {
-            strength: config.capillary.strength,
-            rupture_distance: config.capillary.rupture_distance,
-        });
-        let pair_laws = PairLaws {
-            contact: SpringDashpot::new(&config.particle, &config.contact),
-            bridge,
-        };
-        let range = config.system.disk_diameter + pair_laws.reach();
+    /// A stepper for `laws` with a Verlet skin of `skin` (in units of length). The list's
+    /// range is set from the disks at every rebuild: the largest diameter plus the laws'
+    /// reach.
+    pub fn new(laws: Laws, skin: f64) -> Stepper {
         Stepper {
-            pair_laws,
-            wall_law: SpringDashpot::new(&config.wall, &config.contact),
-            bottom_damping: config.bottom.damping,
-            body_acceleration: Vec2::from(config.external.acceleration),
-            verlet: VerletList::new(range, config.numerics.skin),
+            laws,
+            verlet: VerletList::new(0.0, skin),
             grid: CellGrid::default(),
             candidates: Vec::new(),
             scratch: Vec::new(),
             pair_pass: PairPass::default(),
             disk_constants: DiskConstants::default(),
-            stats: ForceStats::default(),
+            stats: StepStats::default(),
             lost_history: 0,
         }
     }
@@ -137,13 +119,13 @@ impl Stepper {
         verlet_reference: Vec<Vec2>,
         rebuilds: u64,
         lost_history: usize,
-        stats: ForceStats,
+        stats: StepStats,
     ) {
         self.verlet.restore(verlet_reference, rebuilds);
         self.lost_history = lost_history;
         self.stats = stats;
         self.pair_pass
-            .rebuild(&world.pairs.entries, &world.disks, self.pair_laws.reach());
+            .rebuild(&world.pairs.entries, &world.disks, self.laws.pair.reach());
         self.disk_constants.rebuild(world);
     }
 
@@ -156,13 +138,17 @@ impl Stepper {
 
     /// Rebuild the candidate pairs, keeping every pair's history.
     pub fn rebuild_neighbors(&mut self, world: &mut World) {
+        // Every pair that can interact is within the largest diameter plus the reach: the
+        // largest contact distance `(σ_i + σ_j)/2` is at most the largest `σ`.
+        let largest = world.disks.diameter.iter().copied().fold(0.0, f64::max);
+        self.verlet.range = largest + self.laws.pair.reach();
         let positions = &world.disks.position;
         self.grid
             .pairs_within(positions, self.verlet.list_cutoff(), &mut self.candidates);
         self.lost_history += world.pairs.rebuild(&self.candidates, &mut self.scratch);
         self.verlet.mark_built(positions);
         self.pair_pass
-            .rebuild(&world.pairs.entries, &world.disks, self.pair_laws.reach());
+            .rebuild(&world.pairs.entries, &world.disks, self.laws.pair.reach());
     }
 
     /// All forces and torques at the world's current time and positions.
@@ -172,18 +158,18 @@ impl Stepper {
     }
 
     /// The pair pass: clears forces and torques, then adds every pair's contact and bridge
-    /// forces, pairs in key order (`pair_pass.rs`). Resets the force counters.
+    /// forces, pairs in key order (`forces/pair_pass.rs`). Starts the step statistics.
     pub fn pair_forces(&mut self, world: &mut World, mode: HistoryMode) {
         let d = &mut world.disks;
         d.force.iter_mut().for_each(|f| *f = Vec2::zeros());
         d.torque.iter_mut().for_each(|t| *t = 0.0);
         if self.pair_pass.constants.len() != world.pairs.entries.len() {
             self.pair_pass
-                .rebuild(&world.pairs.entries, d, self.pair_laws.reach());
+                .rebuild(&world.pairs.entries, d, self.laws.pair.reach());
         }
-        let mut stats = ForceStats::default();
+        let mut stats = StepStats::default();
         self.pair_pass.run(
-            &self.pair_laws,
+            &self.laws.pair,
             &mut world.pairs.entries,
             d,
             world.time_step,
@@ -194,67 +180,21 @@ impl Stepper {
     }
 
     /// The per-disk pass after the pairs: the wall, the bottom drag and the body force,
-    /// disk by disk. Completes the force counters.
+    /// disk by disk (`forces/disk_pass.rs`). Completes the step statistics.
     pub fn disk_forces(&mut self, world: &mut World, mode: HistoryMode) {
-        let dt = world.time_step;
-        let time = world.time();
-        let centre = world.container.centre(time);
-        let container_velocity = world.container.velocity(time);
-        let radius = world.container.radius;
-        let advance = mode == HistoryMode::Advance;
-        let gravity = self.body_acceleration;
-        let has_gravity = gravity != Vec2::zeros();
         if !self.disk_constants.is_current(world) {
             self.disk_constants.rebuild(world);
         }
-        let wall_clear_sq = &self.disk_constants.wall_clear_sq;
-        let d = &mut world.disks;
-        let mut stats = self.stats;
-
-        for (i, &clear_sq) in wall_clear_sq.iter().enumerate() {
-            // The test `wall_contact` starts with, done here so that the law is called only
-            // for disks near the wall.
-            if (d.position[i] - centre).norm_squared() <= clear_sq {
-                if advance {
-                    d.wall_shear[i] = 0.0;
-                }
-                continue;
-            }
-            let disk = WallKinematics {
-                position: d.position[i],
-                velocity: d.velocity[i],
-                spin: d.spin[i],
-                diameter: d.diameter[i],
-                mass: d.mass[i],
-                container_centre: centre,
-                container_velocity,
-                container_radius: radius,
-            };
-            let shear = match wall_contact(&self.wall_law, &disk, d.wall_shear[i], dt) {
-                Some(wall) => {
-                    d.force[i] += wall.force;
-                    d.torque[i] += wall.torque;
-                    stats.wall_contacts += 1;
-                    let relative = wall.overlap / d.diameter[i];
-                    stats.max_wall_overlap = stats.max_wall_overlap.max(relative);
-                    stats.outside += usize::from(relative > 0.5);
-                    wall.shear_displacement
-                }
-                None => 0.0,
-            };
-            if advance {
-                d.wall_shear[i] = shear;
-            }
-        }
-        for ((f, v), m) in d.force.iter_mut().zip(&d.velocity).zip(&d.mass) {
-            *f += bottom_drag(self.bottom_damping, *m, *v, container_velocity);
-        }
-        if has_gravity {
-            for (f, m) in d.force.iter_mut().zip(&d.mass) {
-                *f += gravity * *m;
-            }
-        }
-        self.stats = stats;
+        let laws = &self.laws;
+        disk_pass(
+            &laws.wall,
+            &self.disk_constants.wall_clearance_sq,
+            laws.bottom_damping,
+            laws.body_acceleration,
+            world,
+            mode == HistoryMode::Advance,
+            &mut self.stats,
+        );
     }
 }
 
@@ -278,23 +218,24 @@ impl StageTimes {
     }
 }
 
-/// Per-disk constants of the integrator and the wall test, computed from the disks when
-/// they change: the same expressions the plain loops would evaluate every step.
+/// Per-disk constants of the integrator, computed from the disks when they change: the same
+/// expressions the plain loops would evaluate every step. The velocity factor is stored once
+/// per component, so that the kick is one loop over plain numbers.
 #[derive(Debug, Clone, Default)]
 struct DiskConstants {
     time_step: f64,
-    container_radius: f64,
-    /// `(dt/2) (1/m)`
+    /// `(dt/2) (1/m)`, twice per disk (x and y)
     kick_velocity: Vec<f64>,
     /// `(dt/2) / I`, `I = m σ²/8`
     kick_spin: Vec<f64>,
-    /// `(R − σ/2)²`: a disk closer than this to the centre cannot touch the wall.
-    wall_clear_sq: Vec<f64>,
+    container_radius: f64,
+    /// `(R − σ/2)²` of the wall test
+    wall_clearance_sq: Vec<f64>,
 }
 
 impl DiskConstants {
     fn is_current(&self, world: &World) -> bool {
-        self.kick_velocity.len() == world.disks.len()
+        self.kick_spin.len() == world.disks.len()
             && self.time_step == world.time_step
             && self.container_radius == world.container.radius
     }
@@ -303,16 +244,17 @@ impl DiskConstants {
         let d = &world.disks;
         let half_dt = 0.5 * world.time_step;
         self.time_step = world.time_step;
-        self.container_radius = world.container.radius;
-        self.kick_velocity = d.mass.iter().map(|m| half_dt * (1.0 / m)).collect();
+        self.kick_velocity = d
+            .mass
+            .iter()
+            .flat_map(|m| [half_dt * (1.0 / m); 2])
+            .collect();
         self.kick_spin = (0..d.len()).map(|i| half_dt / d.inertia(i)).collect();
-        self.wall_clear_sq = d
+        self.container_radius = world.container.radius;
+        self.wall_clearance_sq = d
             .diameter
             .iter()
-            .map(|s| {
-                let inner = world.container.radius - 0.5 * s;
-                inner * inner
-            })
+            .map(|&s| wall_clearance_sq(world.container.radius, s))
             .collect();
     }
 }
@@ -332,12 +274,12 @@ impl Stepper {
         }
         let c = &self.disk_constants;
         let d = &mut world.disks;
-        for ((v, f), k) in d.velocity.iter_mut().zip(&d.force).zip(&c.kick_velocity) {
-            *v += f * *k;
-        }
-        for ((w, t), k) in d.spin.iter_mut().zip(&d.torque).zip(&c.kick_spin) {
-            *w += t * k;
-        }
+        per_disk::kick(
+            components_mut(&mut d.velocity),
+            components(&d.force),
+            &c.kick_velocity,
+        );
+        per_disk::kick(&mut d.spin, &d.torque, &c.kick_spin);
     }
 }
 
@@ -345,10 +287,63 @@ impl Stepper {
 fn drift(world: &mut World) {
     let dt = world.time_step;
     let d = &mut world.disks;
-    for (x, v) in d.position.iter_mut().zip(&d.velocity) {
-        *x += v * dt;
+    per_disk::drift(components_mut(&mut d.position), components(&d.velocity), dt);
+    per_disk::drift(&mut d.angle, &d.spin, dt);
+}
+
+/// The integrator's loops over plain numbers, compiled for AVX2 when the CPU has it (chosen
+/// at run time, as the pair pass does). Element by element the arithmetic is the scalar
+/// one, so the bits do not depend on the width.
+mod per_disk {
+    /// `y[k] += x[k] · c[k]`
+    pub fn kick(y: &mut [f64], x: &[f64], c: &[f64]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                unsafe { kick_avx2(y, x, c) };
+                return;
+            }
+        }
+        kick_lanes(y, x, c);
     }
-    for (a, w) in d.angle.iter_mut().zip(&d.spin) {
-        *a += w * dt;
+
+    /// `y[k] += x[k] · dt`
+    pub fn drift(y: &mut [f64], x: &[f64], dt: f64) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                unsafe { drift_avx2(y, x, dt) };
+                return;
+            }
+        }
+        drift_lanes(y, x, dt);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn kick_avx2(y: &mut [f64], x: &[f64], c: &[f64]) {
+        kick_lanes(y, x, c);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn drift_avx2(y: &mut [f64], x: &[f64], dt: f64) {
+        drift_lanes(y, x, dt);
+    }
+
+    #[inline(always)]
+    fn kick_lanes(y: &mut [f64], x: &[f64], c: &[f64]) {
+        for ((y, x), c) in y.iter_mut().zip(x).zip(c) {
+            *y += x * c;
+        }
+    }
+
+    #[inline(always)]
+    fn drift_lanes(y: &mut [f64], x: &[f64], dt: f64) {
+        for (y, x) in y.iter_mut().zip(x) {
+            *y += x * dt;
+        }
     }
 }

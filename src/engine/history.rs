@@ -6,7 +6,7 @@
 //! old histories into the new sorted list; a pair that still holds history (a contact or a
 //! bridge) is always within range of the new list, and losing one is reported.
 
-use crate::contact::PairHistory;
+use crate::engine::contact::PairHistory;
 use serde::{Deserialize, Serialize};
 
 /// One candidate pair, `lo < hi`, with its history.
@@ -77,6 +77,7 @@ mod tests {
             history: PairHistory {
                 shear_displacement: s,
                 bridge: false,
+                contact: false,
             },
         }
     }

@@ -17,9 +17,9 @@
 //!   the pair law sets the cost.
 
 use crate::config::Config;
-use crate::init::{prepared_at_rest, random_positions};
-use crate::state::World;
-use crate::step::Stepper;
+use crate::engine::state::World;
+use crate::engine::step::Stepper;
+use crate::protocol::init::{prepared_at_rest, random_positions};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -118,7 +118,7 @@ impl Scenario {
     pub fn build_cached(self, dir: &Path) -> (Config, World, Stepper) {
         if let Some(world) = self.load_cached(dir) {
             let config = self.config();
-            let mut stepper = Stepper::new(&config);
+            let mut stepper = config.stepper();
             let mut world = world;
             stepper.prepare(&mut world);
             return (config, world, stepper);

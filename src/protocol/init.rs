@@ -1,8 +1,8 @@
 //! Initial states: random non-overlapping placement from the seed.
 
 use crate::config::Config;
-use crate::state::{Container, Disks, World};
-use crate::step::Stepper;
+use crate::engine::state::{Disks, World};
+use crate::engine::step::Stepper;
 use crate::Vec2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -35,7 +35,7 @@ pub fn random_positions(config: &Config) -> Result<Vec<Vec2>, String> {
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let sigma = config.system.disk_diameter;
     let inner = config.system.container_radius - 0.5 * sigma;
-    let centre = Container::new(config).centre(0.0);
+    let centre = config.container().centre(0.0);
     let n = config.system.disks;
     let mut placed: Vec<Vec2> = Vec::with_capacity(n);
     for k in 0..n {
@@ -74,7 +74,7 @@ pub fn random_positions(config: &Config) -> Result<Vec<Vec2>, String> {
 /// `(0, A)`), where every run starts; names the first disk that does not. (The reader
 /// already rejects non-finite coordinates.)
 pub fn check_inside_container(config: &Config, positions: &[Vec2]) -> Result<(), String> {
-    let centre = Container::new(config).centre(0.0);
+    let centre = config.container().centre(0.0);
     let radius = config.system.container_radius;
     for (i, p) in positions.iter().enumerate() {
         let rho = (p - centre).norm();
@@ -102,8 +102,8 @@ pub fn prepared_at_rest(config: &Config, positions: Vec<Vec2>) -> (World, Steppe
         config.system.disk_diameter,
         config.system.disk_mass,
     );
-    let mut world = World::new(config, disks);
-    let mut stepper = Stepper::new(config);
+    let mut world = config.world(disks);
+    let mut stepper = config.stepper();
     stepper.prepare(&mut world);
     (world, stepper)
 }

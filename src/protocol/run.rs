@@ -1,12 +1,14 @@
 //! The protocol of one state point: initial state, cycles of stepping, order sampling,
 //! snapshots, and the averages over the final part of the run.
 
-use crate::checksum::state_checksum;
+use crate::analysis::order::{fractions, DiskOrder, OrderAnalysis};
+use crate::analysis::statistics;
 use crate::config::Config;
-use crate::health::HealthProblem;
-use crate::order::{fractions, DiskOrder, OrderAnalysis};
-use crate::state::{Disks, World};
-use crate::step::{ForceStats, Stepper};
+use crate::engine::checksum::state_checksum;
+use crate::engine::state::{Disks, World};
+use crate::engine::stats::{StepEvents, StepStats};
+use crate::engine::step::Stepper;
+use crate::protocol::health::HealthProblem;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -27,6 +29,15 @@ pub struct Sample {
     pub contacts: usize,
     pub wall_contacts: usize,
     pub bridges: usize,
+    /// Disk pairs at the Coulomb limit, at this step.
+    #[serde(default)]
+    pub sliding: usize,
+    /// Wall contacts at the Coulomb limit, at this step.
+    #[serde(default)]
+    pub wall_sliding: usize,
+    /// Events since the previous sample (this step included).
+    #[serde(default)]
+    pub events: StepEvents,
 }
 
 /// A mean over the averaging window with its standard error. Samples a few steps apart are
@@ -41,16 +52,10 @@ pub struct Estimate {
 
 impl Estimate {
     pub fn from_blocks(block_means: &[f64]) -> Estimate {
-        let n = block_means.len();
-        let mean = block_means.iter().sum::<f64>() / n.max(1) as f64;
-        let standard_error = (n >= 2).then(|| {
-            let var = block_means.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
-            (var / n as f64).sqrt()
-        });
         Estimate {
-            mean,
-            standard_error,
-            blocks: n,
+            mean: statistics::mean(block_means),
+            standard_error: statistics::standard_error(block_means),
+            blocks: block_means.len(),
         }
     }
 }
@@ -71,7 +76,7 @@ pub struct Extremes {
 }
 
 impl Extremes {
-    fn absorb(&mut self, s: &ForceStats) {
+    fn absorb(&mut self, s: &StepStats) {
         self.max_pair_overlap = self.max_pair_overlap.max(s.max_pair_overlap);
         self.max_wall_overlap = self.max_wall_overlap.max(s.max_wall_overlap);
         self.max_disks_outside = self.max_disks_outside.max(s.outside);
@@ -163,7 +168,10 @@ pub struct RunProgress {
     pub neighbor_rebuilds: u64,
     pub lost_history: usize,
     /// Force counters of the last step.
-    pub stats: ForceStats,
+    pub stats: StepStats,
+    /// Events since the last sample.
+    #[serde(default)]
+    pub events: StepEvents,
     pub extremes: Extremes,
     /// The time series so far.
     pub samples: Vec<Sample>,
@@ -200,8 +208,8 @@ pub struct RunControl<'a> {
 impl RunProgress {
     /// A run about to start from `disks`.
     pub fn start(config: &Config, disks: Disks, initial_state: &str) -> RunProgress {
-        let mut world = World::new(config, disks);
-        let mut stepper = Stepper::new(config);
+        let mut world = config.world(disks);
+        let mut stepper = config.stepper();
         stepper.prepare(&mut world);
         let averaged = averaged_cycles(config) as usize;
         let mut extremes = Extremes::default();
@@ -213,6 +221,7 @@ impl RunProgress {
             neighbor_rebuilds: stepper.verlet.rebuilds,
             lost_history: stepper.lost_history,
             stats: stepper.stats,
+            events: StepEvents::default(),
             extremes,
             samples: Vec::new(),
             sample_index: 0,
@@ -225,6 +234,7 @@ impl RunProgress {
             config,
             &progress.world,
             &stepper.stats,
+            StepEvents::default(),
             &mut OrderAnalysis::default(),
         )
         .0;
@@ -250,7 +260,8 @@ fn averaged_cycles(config: &Config) -> u64 {
 fn take_sample(
     config: &Config,
     world: &World,
-    stats: &ForceStats,
+    stats: &StepStats,
+    events: StepEvents,
     analysis: &mut OrderAnalysis,
 ) -> (Sample, Vec<DiskOrder>) {
     let orders = analysis.analyze(&world.disks.position, &config.order);
@@ -268,6 +279,9 @@ fn take_sample(
             contacts: stats.contacts,
             wall_contacts: stats.wall_contacts,
             bridges: stats.bridges,
+            sliding: stats.sliding,
+            wall_sliding: stats.wall_sliding,
+            events,
         },
         orders,
     )
@@ -317,7 +331,7 @@ pub fn run(
     snapshot_cycles.dedup();
 
     let mut world = p.world.clone();
-    let mut stepper = Stepper::new(&config);
+    let mut stepper = config.stepper();
     stepper.resume(
         &world,
         std::mem::take(&mut p.verlet_reference),
@@ -358,20 +372,25 @@ pub fn run(
         let target = next_sample.min(next_progress).min(total);
         while world.step < target {
             stepper.step(&mut world);
-            if let Some(problem) = crate::health::check(&world, &stepper.stats, max_overlap) {
+            if let Some(problem) =
+                crate::protocol::health::check(&world, &stepper.stats, max_overlap)
+            {
                 return Ok(RunOutcome::Unhealthy {
                     problem,
                     last_good: Box::new(last_good),
                 });
             }
             p.extremes.absorb(&stepper.stats);
+            p.events.add(&stepper.stats);
             if stop_requested() {
                 break;
             }
         }
         observer.progress(world.step, total);
         if world.step == next_sample {
-            let (sample, orders) = take_sample(&config, &world, &stepper.stats, &mut analysis);
+            let events = std::mem::take(&mut p.events);
+            let (sample, orders) =
+                take_sample(&config, &world, &stepper.stats, events, &mut analysis);
             observer.sample(&sample)?;
             p.samples.push(sample);
             let cycle = (p.sample_index / config.protocol.samples_per_cycle) as usize;

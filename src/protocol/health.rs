@@ -1,7 +1,7 @@
 //! Numerical health of a run: what stops it, with a message a user can act on.
 
-use crate::state::World;
-use crate::step::ForceStats;
+use crate::engine::state::World;
+use crate::engine::stats::StepStats;
 use serde::{Deserialize, Serialize};
 
 /// What went wrong, where and when.
@@ -27,7 +27,7 @@ impl std::fmt::Display for HealthProblem {
 /// Check the state after a step: every position and velocity finite, no pair or wall
 /// overlap beyond `max_overlap` (a fraction of the contact's diameter), no disk outside the
 /// container. The common case costs one pass of additions over the disks.
-pub fn check(world: &World, stats: &ForceStats, max_overlap: f64) -> Option<HealthProblem> {
+pub fn check(world: &World, stats: &StepStats, max_overlap: f64) -> Option<HealthProblem> {
     let d = &world.disks;
     let sum: f64 = d
         .position

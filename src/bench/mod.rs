@@ -1,12 +1,15 @@
-//! `swirl bench`: the speed of the engine on one system, with the time split by stage.
+//! `swirl bench`: the speed of the engine on one system, with the time split by stage; the
+//! benchmark systems are in `scenario`.
 //!
 //! The system is stepped twice from the same state: once with the plain [`Stepper::step`]
 //! for the headline figures (no timer inside the loop), and once with
 //! [`Stepper::step_timed`] for the split between stages. The timed pass reads the clock six
 //! times per step, so its total is a little larger; the split is reported as it was measured.
 
-use crate::state::World;
-use crate::step::{StageTimes, Stepper};
+pub mod scenario;
+
+use crate::engine::state::World;
+use crate::engine::step::{StageTimes, Stepper};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -151,8 +154,8 @@ pub fn sweep_bench(
     steps: u64,
     threads: usize,
 ) -> Result<SweepReport, String> {
-    use crate::checksum::state_checksum;
-    use crate::init::random_positions;
+    use crate::engine::checksum::state_checksum;
+    use crate::protocol::init::random_positions;
     let configs: Vec<crate::config::Config> = (0..points)
         .map(|k| {
             let mut c = config.clone();
@@ -165,17 +168,17 @@ pub fn sweep_bench(
     }
     let job = |c: &crate::config::Config| {
         let positions = random_positions(c).expect("checked above");
-        let (mut world, mut stepper) = crate::init::prepared_at_rest(c, positions);
+        let (mut world, mut stepper) = crate::protocol::init::prepared_at_rest(c, positions);
         for _ in 0..steps {
             stepper.step(&mut world);
         }
         state_checksum(&world)
     };
     let started = Instant::now();
-    let serial = crate::sweep::run_parallel(&configs, 1, job)?;
+    let serial = crate::study::runner::run_parallel(&configs, 1, job)?;
     let one = started.elapsed().as_secs_f64();
     let started = Instant::now();
-    let parallel = crate::sweep::run_parallel(&configs, threads, job)?;
+    let parallel = crate::study::runner::run_parallel(&configs, threads, job)?;
     let many = started.elapsed().as_secs_f64();
     Ok(SweepReport {
         points,

@@ -8,7 +8,7 @@
 //! no transcendental function is needed.
 
 use crate::config::Order;
-use crate::neighbors::CellGrid;
+use crate::engine::neighbors::CellGrid;
 use crate::Vec2;
 use nalgebra::Complex;
 use serde::{Deserialize, Serialize};
@@ -73,7 +73,7 @@ fn even_powers(bond: Vec2) -> [Complex<f64>; 3] {
 /// use swirl::Vec2;
 /// // Four bonds at right angles: the square value sqrt(352/1024).
 /// let square = [Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0), Vec2::new(-1.0, 0.0), Vec2::new(0.0, -1.0)];
-/// assert!((swirl::order::q6_of_bonds(&square) - (352.0f64 / 1024.0).sqrt()).abs() < 1e-12);
+/// assert!((swirl::analysis::order::q6_of_bonds(&square) - (352.0f64 / 1024.0).sqrt()).abs() < 1e-12);
 /// ```
 pub fn q6_of_bonds(bonds: &[Vec2]) -> f64 {
     let mut sums = [Complex::new(0.0, 0.0); 3];

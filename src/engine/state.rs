@@ -1,7 +1,6 @@
 //! What persists between steps: the disks, their contact history, the clock.
 
-use crate::config::Config;
-use crate::history::PairHistories;
+use crate::engine::history::PairHistories;
 use crate::Vec2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -82,14 +81,6 @@ pub struct Container {
 }
 
 impl Container {
-    pub fn new(config: &Config) -> Container {
-        Container {
-            radius: config.system.container_radius,
-            amplitude: config.drive.amplitude,
-            period: config.drive.period,
-        }
-    }
-
     /// Centre position at time `t` (sine and cosine from `libm`, for portable bits).
     pub fn centre(&self, time: f64) -> Vec2 {
         let (sin, cos) = libm::sincos(2.0 * PI * time / self.period);
@@ -118,12 +109,13 @@ pub struct World {
 }
 
 impl World {
-    pub fn new(config: &Config, disks: Disks) -> World {
+    /// The disks in `container` at time zero, with no pair history.
+    pub fn new(disks: Disks, container: Container, time_step: f64) -> World {
         World {
             disks,
             pairs: PairHistories::default(),
-            container: Container::new(config),
-            time_step: config.time_step(),
+            container,
+            time_step,
             step: 0,
         }
     }
@@ -131,4 +123,23 @@ impl World {
     pub fn time(&self) -> f64 {
         self.step as f64 * self.time_step
     }
+}
+
+/// The components of a slice of vectors as one slice, `[x0, y0, x1, y1, …]`, so that
+/// per-disk loops run over plain numbers and vectorise.
+#[inline]
+pub fn components(v: &[Vec2]) -> &[f64] {
+    const { assert!(std::mem::size_of::<Vec2>() == 2 * std::mem::size_of::<f64>()) };
+    const { assert!(std::mem::align_of::<Vec2>() == std::mem::align_of::<f64>()) };
+    // SAFETY: `Vec2` is nalgebra's `Vector2<f64>`, a `#[repr(C)]` matrix over a
+    // `[[f64; 2]; 1]` array storage: two f64 without padding (size and alignment asserted
+    // above), so `n` vectors are `2n` contiguous f64.
+    unsafe { std::slice::from_raw_parts(v.as_ptr().cast::<f64>(), 2 * v.len()) }
+}
+
+/// [`components`], mutable.
+#[inline]
+pub fn components_mut(v: &mut [Vec2]) -> &mut [f64] {
+    // SAFETY: as in `components`; the borrow of `v` is exclusive for the slice's life.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), 2 * v.len()) }
 }

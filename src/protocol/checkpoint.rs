@@ -6,7 +6,7 @@
 //! swirl is refused too (its bits could differ). Files are written with
 //! [`crate::io::atomic::write_atomic`].
 
-use crate::run::RunProgress;
+use crate::protocol::run::RunProgress;
 use sha2::{Digest, Sha256};
 
 /// The format tag of the header line.

@@ -1,27 +1,29 @@
 //! The pair-force pass: every candidate pair's contact and bridge forces, fast.
 //!
-//! The law itself is [`crate::contact::pair_interaction`], a small pure function tested
-//! alone. This module applies the same arithmetic to many pairs at once, in three stages:
+//! The law is [`ContactModel::evaluate`] on the geometry of [`pair_geometry`], the same
+//! functions the scalar pair law (`contact/pair.rs`) and the wall call. This module only
+//! arranges many pairs for them, in three stages:
 //!
-//! 1. **Select**: one tight loop over the Verlet list keeps the pairs within interaction
-//!    range, gathering their geometry, velocities and history into a batch of
+//! 1. **Gather**: one tight loop over the Verlet list keeps the pairs within interaction
+//!    range, gathering their separation, velocities and history into a batch of
 //!    [`BATCH`] lanes (one array per quantity);
-//! 2. **Law**: a branch-free loop over the lanes evaluates the pair law with its `if`s as
-//!    selects, so the compiler can vectorise it (built for AVX2 when the CPU has it; IEEE
-//!    `+ − × ÷ sqrt` give the same bits in a vector lane as in a scalar register, and Rust
-//!    never fuses a multiply-add). The two rare branches that need a division, a contact's
-//!    first step and a sliding contact, are only detected there: those lanes are redone by
-//!    `pair_interaction` itself;
-//! 3. **Apply**: the forces, torques, counters and new histories go back in key order.
+//! 2. **Evaluate**: a loop over the lanes calls the branch-free `evaluate` on each, which
+//!    the compiler vectorises (built for AVX2 when the CPU has it; IEEE `+ − × ÷ sqrt` give
+//!    the same bits in a vector lane as in a scalar register, and Rust never fuses a
+//!    multiply-add). The lanes it marks (a contact's first step, a sliding contact) are
+//!    redone with `evaluate_exact`;
+//! 3. **Apply**: the forces, torques, step statistics and new histories go back in key
+//!    order.
 //!
-//! The result is the scalar law bit for bit (a proptest in `tests/pair_pass.rs` compares
-//! every output with `pair_interaction` on random pairs), and the order of the force sums
-//! is the one of the scalar loop, so the bits of a run are unchanged.
+//! The result is the scalar law bit for bit (proptests in `tests/pair_pass.rs`), and the
+//! order of the force sums is the one of the scalar loop.
 
-use crate::contact::{pair_interaction, PairHistory, PairKinematics, PairLaws};
-use crate::history::PairEntry;
-use crate::state::Disks;
-use crate::step::ForceStats;
+use crate::engine::contact::{
+    pair_geometry, ContactMemory, ContactModel, ContactOutcome, PairHistory, PairKinematics,
+};
+use crate::engine::history::PairEntry;
+use crate::engine::state::Disks;
+use crate::engine::stats::StepStats;
 use crate::Vec2;
 
 /// Lanes of one batch.
@@ -88,7 +90,8 @@ pub struct Batch {
     /// `δ / ((σ_i + σ_j)/2)`
     relative_overlap: [f64; BATCH],
     in_contact: [f64; BATCH],
-    /// 1.0 for a lane the scalar law must redo.
+    sliding: [f64; BATCH],
+    /// 1.0 for a lane `evaluate_exact` must redo.
     exact: [f64; BATCH],
 }
 
@@ -118,6 +121,7 @@ impl Default for Batch {
             overlap: z,
             relative_overlap: z,
             in_contact: z,
+            sliding: z,
             exact: z,
         }
     }
@@ -141,15 +145,15 @@ impl PairPass {
     /// histories (pairs out of range lose theirs). The constants must be those of `entries`.
     pub fn run(
         &mut self,
-        laws: &PairLaws,
+        model: &ContactModel,
         entries: &mut [PairEntry],
         disks: &mut Disks,
         time_step: f64,
         advance: bool,
-        stats: &mut ForceStats,
+        stats: &mut StepStats,
     ) {
         pair_pass(
-            laws,
+            model,
             entries,
             &self.constants,
             disks,
@@ -163,14 +167,14 @@ impl PairPass {
 
 #[allow(clippy::too_many_arguments)]
 fn pair_pass(
-    laws: &PairLaws,
+    model: &ContactModel,
     entries: &mut [PairEntry],
     constants: &PairConstants,
     disks: &mut Disks,
     time_step: f64,
     advance: bool,
     batch: &mut Batch,
-    stats: &mut ForceStats,
+    stats: &mut StepStats,
 ) {
     // Slices of one known length, so that one check per index covers every array.
     let n_disks = disks.len();
@@ -205,7 +209,11 @@ fn pair_pass(
         #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must count as within
         let within = !(sx * sx + sy * sy > limit_sq[k]);
         if !within {
-            if advance && !entry.history.is_empty() {
+            // Out of reach: a contact or bridge it had is broken.
+            let before = entry.history;
+            stats.contacts_broken += usize::from(before.contact);
+            stats.bridges_ruptured += usize::from(before.bridge);
+            if advance && !before.is_empty() {
                 entry.history = PairHistory::default();
             }
             continue;
@@ -227,32 +235,31 @@ fn pair_pass(
         batch.bridge[n] = if entry.history.bridge { 1.0 } else { 0.0 };
         batch.len = n + 1;
         if batch.len == BATCH {
-            evaluate(laws, time_step, batch);
+            evaluate(model, time_step, batch);
             apply(batch, entries, force, torque, advance, stats);
             batch.len = 0;
         }
     }
     if batch.len > 0 {
-        evaluate(laws, time_step, batch);
+        evaluate(model, time_step, batch);
         apply(batch, entries, force, torque, advance, stats);
         batch.len = 0;
     }
 }
 
-/// The pair law on every lane of the batch: `pair_interaction` with its branches as
-/// selects. Each expression is written in the same order as in the scalar law.
-fn evaluate(laws: &PairLaws, dt: f64, b: &mut Batch) {
+/// The contact model on every lane of the batch, then the marked lanes exactly.
+fn evaluate(model: &ContactModel, dt: f64, b: &mut Batch) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, checked just above.
-            unsafe { evaluate_avx2(laws, dt, b) };
-            redo_marked_lanes(laws, dt, b);
+            unsafe { evaluate_avx2(model, dt, b) };
+            redo_marked_lanes(model, dt, b);
             return;
         }
     }
-    evaluate_lanes(laws, dt, b);
-    redo_marked_lanes(laws, dt, b);
+    evaluate_lanes(model, dt, b);
+    redo_marked_lanes(model, dt, b);
 }
 
 /// [`evaluate_lanes`] compiled for AVX2 (four lanes per instruction). Only the width of the
@@ -260,134 +267,71 @@ fn evaluate(laws: &PairLaws, dt: f64, b: &mut Batch) {
 /// portable build.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn evaluate_avx2(laws: &PairLaws, dt: f64, b: &mut Batch) {
-    evaluate_lanes(laws, dt, b);
+unsafe fn evaluate_avx2(model: &ContactModel, dt: f64, b: &mut Batch) {
+    evaluate_lanes(model, dt, b);
+}
+
+/// The lane's pair geometry, from the gathered inputs.
+#[inline(always)]
+fn lane_geometry(b: &Batch, k: usize) -> crate::engine::contact::ContactGeometry {
+    pair_geometry(
+        b.sx[k],
+        b.sy[k],
+        b.vx[k],
+        b.vy[k],
+        b.spin_i[k],
+        b.spin_j[k],
+        b.diameter_i[k],
+        b.diameter_j[k],
+        b.effective_mass[k],
+    )
 }
 
 #[inline(always)]
-fn evaluate_lanes(laws: &PairLaws, dt: f64, b: &mut Batch) {
-    let law = &laws.contact;
-    let hertz = law.law == crate::config::NormalLaw::Hertz;
-    let clamp = law.clamp_normal;
-    let wet = laws.bridge.is_some();
-    let (strength, rupture) = laws
-        .bridge
-        .map_or((0.0, 0.0), |b| (b.strength, b.rupture_distance));
-    let (kn, kt, gn, gt, mu) = (
-        law.normal_stiffness,
-        law.tangential_stiffness,
-        law.normal_damping,
-        law.tangential_damping,
-        law.friction,
-    );
-    // `min` tells the compiler the lanes are in bounds, so the loop has no checks.
-    let n = b.len.min(BATCH);
-    for k in 0..n {
-        let (sx, sy) = (b.sx[k], b.sy[k]);
-        let distance = (sx * sx + sy * sy).sqrt();
-        let contact_distance = 0.5 * (b.diameter_i[k] + b.diameter_j[k]);
-        let overlap = contact_distance - distance;
-        let (nx, ny) = (sx / distance, sy / distance);
-        let gap = -overlap;
-        let bridged = wet && (gap < 0.0 || (b.bridge[k] != 0.0 && gap <= rupture));
-        let attraction = if bridged { strength } else { 0.0 };
-
-        // Contact branch (`!(δ ≤ 0)`), evaluated for every lane and selected below.
-        let relative_overlap = overlap / contact_distance;
-        let factor = if hertz { relative_overlap.sqrt() } else { 1.0 };
-        let (tx, ty) = (-ny, nx);
-        let (vx, vy) = (b.vx[k], b.vy[k]);
-        let normal_velocity = vx * nx + vy * ny;
-        let tangential_velocity = (vx * tx + vy * ty)
-            - 0.5 * (b.diameter_i[k] * b.spin_i[k] + b.diameter_j[k] * b.spin_j[k]);
-        let meff = b.effective_mass[k];
-        let normal_raw = factor * (kn * overlap - gn * meff * normal_velocity);
-        let normal = if clamp {
-            normal_raw.max(0.0)
-        } else {
-            normal_raw
-        };
-        // The common case: a contact that slipped for the whole step and did not slide.
-        // A contact's first step (slip only since the touch) and a sliding contact each
-        // need a division; those lanes are marked and redone by the scalar law below.
-        let shear_before = b.shear[k];
-        let shear = shear_before + tangential_velocity * dt;
-        let dashpot = gt * meff * tangential_velocity;
-        let trial = factor * (-kt * shear - dashpot);
-        let limit = mu * normal.abs();
-        let sliding = trial.abs() > limit;
-        let fresh = shear_before == 0.0 && overlap < normal_velocity.abs() * dt;
-        let tangential = trial;
-        let shear_after = shear;
-
-        #[allow(clippy::neg_cmp_op_on_partial_ord)] // as the scalar law: NaN is "touching"
-        let touching = !(overlap <= 0.0);
-        let along_normal = if touching {
-            normal - attraction
-        } else {
-            -attraction
-        };
-        let along_tangent = if touching { tangential } else { 0.0 };
-        b.fx[k] = if touching {
-            nx * along_normal + tx * along_tangent
-        } else {
-            nx * along_normal
-        };
-        b.fy[k] = if touching {
-            ny * along_normal + ty * along_tangent
-        } else {
-            ny * along_normal
-        };
-        b.torque_i[k] = if touching {
-            -0.5 * b.diameter_i[k] * tangential
-        } else {
-            0.0
-        };
-        b.torque_j[k] = if touching {
-            -0.5 * b.diameter_j[k] * tangential
-        } else {
-            0.0
-        };
-        b.shear_after[k] = if touching { shear_after } else { 0.0 };
-        b.bridge_after[k] = if bridged { 1.0 } else { 0.0 };
-        b.overlap[k] = overlap;
-        b.relative_overlap[k] = relative_overlap;
-        b.in_contact[k] = if touching { 1.0 } else { 0.0 };
-        b.exact[k] = if touching && (sliding || fresh) {
-            1.0
-        } else {
-            0.0
-        };
+fn lane_memory(b: &Batch, k: usize) -> ContactMemory {
+    ContactMemory {
+        shear_displacement: b.shear[k],
+        bridge: b.bridge[k] != 0.0,
     }
 }
 
-/// The lanes [`evaluate_lanes`] marked, evaluated by the scalar law itself.
-fn redo_marked_lanes(laws: &PairLaws, dt: f64, b: &mut Batch) {
+#[inline(always)]
+fn store(b: &mut Batch, k: usize, overlap: f64, out: &ContactOutcome) {
+    let flag = |x: bool| if x { 1.0 } else { 0.0 };
+    b.fx[k] = out.force_x;
+    b.fy[k] = out.force_y;
+    b.torque_i[k] = out.torque_i;
+    b.torque_j[k] = out.torque_j;
+    b.shear_after[k] = out.shear_displacement;
+    b.bridge_after[k] = flag(out.bridge);
+    b.overlap[k] = overlap;
+    b.relative_overlap[k] = out.relative_overlap;
+    b.in_contact[k] = flag(out.touching);
+    b.sliding[k] = flag(out.sliding);
+    b.exact[k] = flag(out.needs_exact);
+}
+
+#[inline(always)]
+fn evaluate_lanes(model: &ContactModel, dt: f64, b: &mut Batch) {
+    // `min` tells the compiler the lanes are in bounds, so the loop has no checks.
+    let n = b.len.min(BATCH);
+    for k in 0..n {
+        let g = lane_geometry(b, k);
+        let out = model.evaluate(&g, lane_memory(b, k), dt);
+        store(b, k, g.overlap, &out);
+    }
+}
+
+/// The lanes [`evaluate_lanes`] marked, evaluated by the exact law.
+fn redo_marked_lanes(model: &ContactModel, dt: f64, b: &mut Batch) {
     let n = b.len.min(BATCH);
     for k in 0..n {
         if b.exact[k] == 0.0 {
             continue;
         }
-        let pair = PairKinematics {
-            separation: Vec2::new(b.sx[k], b.sy[k]),
-            relative_velocity: Vec2::new(b.vx[k], b.vy[k]),
-            spin_i: b.spin_i[k],
-            spin_j: b.spin_j[k],
-            diameter_i: b.diameter_i[k],
-            diameter_j: b.diameter_j[k],
-            effective_mass: b.effective_mass[k],
-        };
-        let history = PairHistory {
-            shear_displacement: b.shear[k],
-            bridge: b.bridge[k] != 0.0,
-        };
-        let out = pair_interaction(laws, &pair, history, dt);
-        b.fx[k] = out.force_on_i.x;
-        b.fy[k] = out.force_on_i.y;
-        b.torque_i[k] = out.torque_i;
-        b.torque_j[k] = out.torque_j;
-        b.shear_after[k] = out.history.shear_displacement;
-        b.bridge_after[k] = if out.history.bridge { 1.0 } else { 0.0 };
+        let g = lane_geometry(b, k);
+        let out = model.evaluate_exact(&g, lane_memory(b, k), dt);
+        store(b, k, g.overlap, &out);
     }
 }
 
@@ -398,7 +342,7 @@ fn apply(
     force: &mut [Vec2],
     torque: &mut [f64],
     advance: bool,
-    stats: &mut ForceStats,
+    stats: &mut StepStats,
 ) {
     let n_disks = force.len();
     let torque = &mut torque[..n_disks];
@@ -415,29 +359,38 @@ fn apply(
         force[j].y -= b.fy[k];
         torque[i] += b.torque_i[k];
         torque[j] += b.torque_j[k];
-        if b.in_contact[k] != 0.0 {
+        let contact = b.in_contact[k] != 0.0;
+        let bridge = b.bridge_after[k] != 0.0;
+        let before = entry.history;
+        if contact {
             stats.contacts += 1;
             stats.max_pair_overlap = stats.max_pair_overlap.max(b.relative_overlap[k]);
         }
-        let bridge = b.bridge_after[k] != 0.0;
+        stats.sliding += usize::from(b.sliding[k] != 0.0);
+        stats.contacts_made += usize::from(contact && !before.contact);
+        stats.contacts_broken += usize::from(!contact && before.contact);
         stats.bridges += usize::from(bridge);
+        stats.bridges_formed += usize::from(bridge && !before.bridge);
+        stats.bridges_ruptured += usize::from(!bridge && before.bridge);
         if advance {
             entry.history = PairHistory {
                 shear_displacement: b.shear_after[k],
                 bridge,
+                contact,
             };
         }
     }
 }
 
-/// The law of the batch kernel for a single pair, for tests: one lane of the batch.
-/// Returns `(force_on_i, torque_i, torque_j, history, overlap, in_contact)`.
+/// The batch kernel on a single pair, for tests: one lane of the batch, evaluated and
+/// redone as the pass does. Returns `(force_on_i, torque_i, torque_j, history, overlap,
+/// in_contact)`.
 pub fn evaluate_one(
-    laws: &PairLaws,
-    pair: &crate::contact::PairKinematics,
+    model: &ContactModel,
+    pair: &PairKinematics,
     history: PairHistory,
     time_step: f64,
-) -> (crate::Vec2, f64, f64, PairHistory, f64, bool) {
+) -> (Vec2, f64, f64, PairHistory, f64, bool) {
     let mut b = Batch {
         len: 1,
         ..Batch::default()
@@ -453,16 +406,18 @@ pub fn evaluate_one(
     b.effective_mass[0] = pair.effective_mass;
     b.shear[0] = history.shear_displacement;
     b.bridge[0] = if history.bridge { 1.0 } else { 0.0 };
-    evaluate(laws, time_step, &mut b);
+    evaluate(model, time_step, &mut b);
+    let in_contact = b.in_contact[0] != 0.0;
     (
-        crate::Vec2::new(b.fx[0], b.fy[0]),
+        Vec2::new(b.fx[0], b.fy[0]),
         b.torque_i[0],
         b.torque_j[0],
         PairHistory {
             shear_displacement: b.shear_after[0],
             bridge: b.bridge_after[0] != 0.0,
+            contact: in_contact,
         },
         b.overlap[0],
-        b.in_contact[0] != 0.0,
+        in_contact,
     )
 }

@@ -157,10 +157,15 @@ impl VerletList {
             return true;
         }
         let limit_sq = 0.25 * self.skin * self.skin;
-        positions.iter().zip(&self.reference).any(|(p, r)| {
-            let moved_sq = (p - r).norm_squared();
-            moved_sq > limit_sq || moved_sq.is_nan()
-        })
+        // Every disk is tested (no early exit), so that the loop vectorises; a NaN
+        // displacement counts as moved.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        positions
+            .iter()
+            .zip(&self.reference)
+            .fold(false, |moved, (p, r)| {
+                moved | !((p - r).norm_squared() <= limit_sq)
+            })
     }
 
     /// The positions the list was built from.

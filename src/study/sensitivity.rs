@@ -2,8 +2,8 @@
 //! neighbour cutoffs and minimum neighbour counts, and each classifier scored against the
 //! numbers the paper reports (docs/MODEL.md, "What the paper reports").
 
+use crate::analysis::order::{classify, OrderAnalysis, OrderClass};
 use crate::config::Order;
-use crate::order::{classify, OrderAnalysis, OrderClass};
 use crate::study::ResultRow;
 use crate::Vec2;
 use std::collections::BTreeMap;

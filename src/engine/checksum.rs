@@ -11,7 +11,7 @@
 //! Pairs without history are left out, so the checksum does not depend on the Verlet
 //! skin or on when the list was last rebuilt.
 
-use crate::state::World;
+use crate::engine::state::World;
 use sha2::{Digest, Sha256};
 
 /// Hex SHA-256 of the state (see the module doc for the byte layout).

@@ -2,6 +2,7 @@
 //! as coloured points like the paper's, seed scatter, and snapshot panels. Every figure
 //! names the fidelity and protocol it was made with.
 
+use crate::analysis::statistics;
 use crate::study::{PlotKind, PlotSpec, ResultRow};
 use crate::validation::plot::escape;
 use std::collections::BTreeMap;
@@ -198,14 +199,9 @@ pub struct CurvePoint {
 /// standard error of the seed mean, `sd/sqrt(n)`; with one, the run's block standard error.
 pub fn cell(rows: &[&ResultRow], quantity: &str) -> (f64, Option<f64>) {
     let values: Vec<f64> = rows.iter().filter_map(|r| r.get(quantity)).collect();
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n.max(1.0);
-    let error = if values.len() >= 2 {
-        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-        Some((var / n).sqrt())
-    } else {
-        rows.first().and_then(|r| r.standard_error(quantity))
-    };
+    let mean = statistics::mean(&values);
+    let error = statistics::standard_error(&values)
+        .or_else(|| rows.first().and_then(|r| r.standard_error(quantity)));
     (mean, error)
 }
 
@@ -468,13 +464,8 @@ pub fn seed_stats(rows: &[ResultRow], quantity: &str) -> Vec<SeedStats> {
         .into_iter()
         .map(|(point, rs)| {
             let v: Vec<f64> = rs.iter().filter_map(|r| r.get(quantity)).collect();
-            let n = v.len() as f64;
-            let mean = v.iter().sum::<f64>() / n;
-            let sd = if v.len() > 1 {
-                (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-            } else {
-                0.0
-            };
+            let mean = statistics::mean(&v);
+            let sd = statistics::sample_sd(&v).unwrap_or(0.0);
             let ses: Vec<f64> = rs
                 .iter()
                 .filter_map(|r| r.standard_error(quantity))

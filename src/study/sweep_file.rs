@@ -23,7 +23,7 @@
 //! ```
 
 use crate::config::Config;
-use crate::run::RunSummary;
+use crate::protocol::run::RunSummary;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -614,8 +614,8 @@ pub fn same_dynamics(a: &Config, b: &Config) -> bool {
 /// no new run. `None` unless `config` differs from the run's only in `[order]` and the frames
 /// cover the whole averaging window.
 pub fn reclassify(summary: &RunSummary, config: &Config, frames_text: &str) -> Option<RunSummary> {
-    use crate::order::{fractions, OrderAnalysis};
-    use crate::run::Estimate;
+    use crate::analysis::order::{fractions, OrderAnalysis};
+    use crate::protocol::run::Estimate;
     if !same_dynamics(&summary.config, config) {
         return None;
     }

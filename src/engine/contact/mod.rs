@@ -1,0 +1,32 @@
+//! Contact laws, one per file, each a small pure function, and the one contact model that
+//! composes them (`model.rs`).
+//!
+//! Sign conventions, written once: for a pair (i, j) the normal `n` points from j to i,
+//! the tangent is `t = ẑ × n = (−n_y, n_x)`, the overlap `δ = (σ_i + σ_j)/2 − r` is positive
+//! in contact, a positive normal force pushes i away from j, and all forces returned are the
+//! force on i (j feels the opposite). The wall is a contact partner of infinite mass that
+//! sits where j would be, so the same model serves both: `pair.rs` and `wall.rs` only build
+//! the [`ContactGeometry`].
+//!
+//! Adding a law: a file with its pure function, a field in [`ContactModel`] (an `Option`
+//! when only some contacts have it), and its term in `ContactModel::law`; the scalar pair
+//! law, the wall and the batched pair pass all call that one function.
+
+pub mod bridge;
+pub mod drag;
+pub mod model;
+pub mod normal;
+pub mod pair;
+pub mod tangential;
+pub mod wall;
+
+pub use bridge::{bridge_force, BridgeLaw, BridgeOutcome};
+pub use drag::bottom_drag;
+pub use model::{ContactGeometry, ContactMemory, ContactModel, ContactOutcome, SpringDashpot};
+pub use normal::{contact_factor, normal_force, NormalLaw};
+pub use pair::{pair_geometry, pair_interaction, PairHistory, PairKinematics, PairOutcome};
+pub(crate) use tangential::tangential;
+pub use tangential::{is_first_step, slip_interval, tangential_force, TangentialOutcome};
+pub use wall::{
+    can_touch_wall, wall_clearance_sq, wall_contact, wall_geometry, WallContact, WallKinematics,
+};

@@ -1,0 +1,48 @@
+//! Normal force of a spring–dashpot contact, and the factor that makes it Hertzian.
+
+use super::SpringDashpot;
+use serde::{Deserialize, Serialize};
+
+/// Which normal force law. The paper's model is `hertz`, unclamped; `linear` is kept for
+/// validation against closed forms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalLaw {
+    /// `F = sqrt(δ/d) (k δ − γ m_eff u)` — the paper's law.
+    Hertz,
+    /// `F = k δ − γ m_eff u` — the linear spring–dashpot, for validation.
+    Linear,
+}
+
+/// The factor that multiplies both springs and both dashpots, given the relative overlap
+/// `δ/d`: `sqrt(δ/d)` for the Hertz law, 1 for the linear one. `d` is the contact's
+/// diameter (`(σ_i + σ_j)/2` for a pair, `σ_i` at the wall).
+#[inline(always)]
+pub fn contact_factor(law: NormalLaw, relative_overlap: f64) -> f64 {
+    match law {
+        NormalLaw::Hertz => relative_overlap.sqrt(),
+        NormalLaw::Linear => 1.0,
+    }
+}
+
+/// Normal force on i along `n`, positive when repulsive:
+/// `F_n = f (k_n δ − γ_n m_eff u_n)`, with the factor `f` of [`contact_factor`], the
+/// overlap `δ > 0` and the normal relative velocity `u_n = (v_i − v_j)·n` (negative while
+/// the disks approach). Unclamped, the damping term can make `F_n` attractive at the end of
+/// a contact; with `clamp_normal` it is held at zero instead.
+#[inline(always)]
+pub fn normal_force(
+    law: &SpringDashpot,
+    contact_factor: f64,
+    overlap: f64,
+    normal_velocity: f64,
+    effective_mass: f64,
+) -> f64 {
+    let force = contact_factor
+        * (law.normal_stiffness * overlap - law.normal_damping * effective_mass * normal_velocity);
+    if law.clamp_normal {
+        force.max(0.0)
+    } else {
+        force
+    }
+}

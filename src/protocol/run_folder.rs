@@ -1,0 +1,289 @@
+//! The run folder: what `swirl run` and each point of `swirl sweep` write, and the loop
+//! that fills it.
+//!
+//! | file | written |
+//! |---|---|
+//! | `config.toml` | at the start: the configuration, with t_c, dt and steps per cycle |
+//! | `timeseries.csv` | every 2 s, at each checkpoint and at the end ([`SERIES_HEADER`]) |
+//! | `snapshot-cycle-NNNN.xyz` / `.png` | at the configured cycles and the last |
+//! | `frames.txt` | sweeps: positions at every sample of the averaging window |
+//! | `checkpoint.json` | with `--checkpoint-every`, and when stopped by a signal |
+//! | `summary.json` | at the end ([`RunSummary`]) |
+//! | `last-good-state.xyz` | when a health check stops the run |
+//!
+//! Every file is written atomically (`io::atomic`); a run starting in a folder removes the
+//! `.partial` files a kill left there.
+
+use crate::analysis::order::{DiskOrder, OrderAnalysis};
+use crate::config::Config;
+use crate::engine::state::{Disks, World};
+use crate::io::atomic::write_atomic;
+use crate::io::{picture, xyz};
+use crate::protocol::checkpoint;
+use crate::protocol::init::random_positions;
+use crate::protocol::run::{
+    run as continue_run, Observer, RunControl, RunOutcome, RunProgress, RunSummary, Sample,
+};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::fs;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+/// `config.toml` of a run folder: the configuration with its derived numbers on top.
+pub fn describe_config(c: &Config) -> String {
+    format!(
+        "# swirl configuration (paper defaults unless changed)\n\
+         # derived: t_c = {:.6e}, dt = {:.6e}, {} steps per cycle, filling fraction {:.4}\n{}",
+        c.contact_time().unwrap_or(f64::NAN),
+        c.time_step(),
+        c.steps_per_cycle(),
+        c.filling_fraction(),
+        c.to_toml()
+    )
+}
+
+/// A run about to start from the configured random placement.
+pub fn random_start(config: &Config) -> Result<RunProgress, String> {
+    let positions = random_positions(config).map_err(|e| format!("initial state: {e}"))?;
+    let disks = Disks::at_rest(
+        positions,
+        config.system.disk_diameter,
+        config.system.disk_mass,
+    );
+    Ok(RunProgress::start(
+        config,
+        disks,
+        &format!("random (seed {})", config.seed),
+    ))
+}
+
+/// Run or continue `progress` with its outputs in `out`: config.toml, the time series,
+/// snapshots, checkpoints and summary.json, each written atomically. An interruption or a
+/// failed health check is an error that says what happened and how to go on.
+pub fn run_in_folder(
+    progress: RunProgress,
+    out: &Path,
+    quiet: bool,
+    checkpoint_every: Option<u64>,
+    stop: &AtomicBool,
+    resume_hint: &str,
+    keep_frames: bool,
+) -> Result<RunSummary, String> {
+    let config = progress.config.clone();
+    let io_err = |e: std::io::Error| format!("{}: {e}", out.display());
+
+    fs::create_dir_all(out).map_err(io_err)?;
+    // Temporary files of writes a kill interrupted: never read, removed here (one run writes
+    // a run folder at a time).
+    for entry in fs::read_dir(out).map_err(io_err)?.flatten() {
+        if entry.file_name().to_string_lossy().ends_with(".partial") {
+            let _ = fs::remove_file(entry.path());
+        }
+    }
+    write_atomic(
+        &out.join("config.toml"),
+        describe_config(&config).as_bytes(),
+    )
+    .map_err(io_err)?;
+    let bar = if quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{bar:30} cycle {msg} | elapsed {elapsed_precise} | ETA {eta_precise}",
+            )
+            .expect("valid template"),
+        );
+        bar
+    };
+    let mut sink = FileSink::new(out, &config, bar.clone(), &progress.samples);
+    if keep_frames {
+        sink.keep_frames(progress.world.step == 0).map_err(io_err)?;
+    }
+    let control = RunControl {
+        checkpoint_every,
+        stop: Some(stop),
+    };
+    let outcome = continue_run(progress, &mut sink, control).map_err(io_err)?;
+    bar.finish_and_clear();
+    sink.write_series().map_err(io_err)?;
+    let summary = match outcome {
+        RunOutcome::Finished(summary) => summary,
+        RunOutcome::Interrupted(p) => {
+            return Err(format!(
+                "interrupted at step {} of {} (cycle {:.3}); the checkpoint is in {}; \
+                 continue with: {resume_hint}",
+                p.world.step,
+                p.total_steps(),
+                p.world.step as f64 / config.steps_per_cycle() as f64,
+                out.join(checkpoint::FILE_NAME).display(),
+            ))
+        }
+        RunOutcome::Unhealthy { problem, last_good } => {
+            let orders = OrderAnalysis::default().analyze(&last_good.disks.position, &config.order);
+            let path = out.join("last-good-state.xyz");
+            write_atomic(&path, xyz::write_frame(&last_good, &orders).as_bytes())
+                .map_err(io_err)?;
+            return Err(format!(
+                "the run stopped at {problem}. The last good state (step {}, the last sample \
+                 before) is in {}",
+                last_good.step,
+                path.display()
+            ));
+        }
+    };
+    let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
+    write_atomic(&out.join("summary.json"), (json + "\n").as_bytes()).map_err(io_err)?;
+    Ok(*summary)
+}
+
+/// Keeps the time series and writes it atomically (at most every two seconds while running,
+/// at every checkpoint and at the end); writes each snapshot (XYZ and PNG) and each
+/// checkpoint atomically.
+pub struct FileSink {
+    dir: PathBuf,
+    rows: Vec<String>,
+    last_write: std::time::Instant,
+    image_size: u32,
+    period: f64,
+    steps_per_cycle: u64,
+    bar: ProgressBar,
+    /// `frames.txt`, appended to at every sample of the averaging window (sweeps only).
+    frames: Option<fs::File>,
+}
+
+/// The columns of `timeseries.csv`. States are those of the sampled step; the four event
+/// columns count the events since the previous sample.
+pub const SERIES_HEADER: &str = "step,time,cycle,f_hex,f_sq,kinetic_energy,rotational_energy,\
+contacts,wall_contacts,bridges,sliding,wall_sliding,contacts_made,contacts_broken,\
+bridges_formed,bridges_ruptured";
+
+/// One row of `timeseries.csv`.
+pub fn series_row(s: &Sample) -> String {
+    format!(
+        "{},{:.10},{:.6},{:.6},{:.6},{:.10e},{:.10e},{},{},{},{},{},{},{},{},{}",
+        s.step,
+        s.time,
+        s.cycle,
+        s.f_hex,
+        s.f_sq,
+        s.kinetic_energy,
+        s.rotational_energy,
+        s.contacts,
+        s.wall_contacts,
+        s.bridges,
+        s.sliding,
+        s.wall_sliding,
+        s.events.contacts_made,
+        s.events.contacts_broken,
+        s.events.bridges_formed,
+        s.events.bridges_ruptured
+    )
+}
+
+impl FileSink {
+    /// A sink writing into `dir`, holding the rows of `samples` already taken.
+    pub fn new(dir: &Path, config: &Config, bar: ProgressBar, samples: &[Sample]) -> FileSink {
+        FileSink {
+            dir: dir.to_owned(),
+            rows: samples.iter().map(series_row).collect(),
+            last_write: std::time::Instant::now(),
+            image_size: config.output.image_size,
+            period: config.drive.period,
+            steps_per_cycle: config.steps_per_cycle(),
+            bar,
+            frames: None,
+        }
+    }
+
+    /// Keep the averaging window's frames in `frames.txt`: a fresh start empties the file, a
+    /// continued run appends to it (after ending a line a kill may have cut).
+    pub fn keep_frames(&mut self, fresh: bool) -> std::io::Result<()> {
+        use std::io::{Read, Seek, SeekFrom};
+        let path = self.dir.join("frames.txt");
+        let mut file = fs::OpenOptions::new()
+            .create(true)
+            .read(true)
+            .append(true)
+            .open(&path)?;
+        if fresh {
+            file.set_len(0)?;
+        } else if file.metadata()?.len() > 0 {
+            let mut last = [0u8; 1];
+            file.seek(SeekFrom::End(-1))?;
+            file.read_exact(&mut last)?;
+            if last[0] != b'\n' {
+                file.write_all(b"\n")?;
+            }
+        }
+        self.frames = Some(file);
+        Ok(())
+    }
+
+    /// Write `timeseries.csv` atomically.
+    pub fn write_series(&mut self) -> std::io::Result<()> {
+        let mut text = String::with_capacity(100 * (self.rows.len() + 1));
+        text.push_str(SERIES_HEADER);
+        text.push('\n');
+        for row in &self.rows {
+            text.push_str(row);
+            text.push('\n');
+        }
+        self.last_write = std::time::Instant::now();
+        write_atomic(&self.dir.join("timeseries.csv"), text.as_bytes())
+    }
+}
+
+impl Observer for FileSink {
+    fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
+        self.rows.push(series_row(s));
+        if self.last_write.elapsed().as_secs_f64() > 2.0 {
+            self.write_series()?;
+        }
+        Ok(())
+    }
+
+    fn frame(&mut self, world: &World) -> std::io::Result<()> {
+        match &mut self.frames {
+            Some(file) => file.write_all(crate::io::frames::frame_text(world).as_bytes()),
+            None => Ok(()),
+        }
+    }
+
+    fn snapshot(&mut self, cycle: u64, world: &World, orders: &[DiskOrder]) -> std::io::Result<()> {
+        let stem = self.dir.join(format!("snapshot-cycle-{cycle:04}"));
+        write_atomic(
+            &stem.with_extension("xyz"),
+            xyz::write_frame(world, orders).as_bytes(),
+        )?;
+        let png =
+            picture::render_png(world, orders, self.image_size).map_err(std::io::Error::other)?;
+        write_atomic(&stem.with_extension("png"), &png)
+    }
+
+    fn checkpoint(&mut self, progress: &crate::protocol::run::RunProgress) -> std::io::Result<()> {
+        // The series first: a checkpoint never points past the rows on disk.
+        self.rows = progress.samples.iter().map(series_row).collect();
+        self.write_series()?;
+        write_atomic(
+            &self.dir.join(crate::protocol::checkpoint::FILE_NAME),
+            &crate::protocol::checkpoint::encode(progress),
+        )
+    }
+    fn progress(&mut self, step: u64, total: u64) {
+        if self.bar.is_hidden() {
+            return;
+        }
+        self.bar.set_length(total);
+        self.bar.set_position(step);
+        let cycle = step as f64 / self.steps_per_cycle as f64;
+        let cycles = total / self.steps_per_cycle;
+        self.bar.set_message(format!(
+            "{cycle:.2}/{cycles}, t = {:.1} | {:.0} steps/s",
+            cycle * self.period,
+            self.bar.per_sec()
+        ));
+    }
+}

@@ -1,0 +1,11 @@
+//! Studies of many state points: sweep files and their plan (`sweep_file`), running the
+//! points on all cores (`runner`), one point's keep / reclassify / resume policy (`point`),
+//! the figures (`plot`) and the classification sensitivity (`sensitivity`).
+
+pub mod plot;
+pub mod point;
+pub mod runner;
+pub mod sensitivity;
+pub mod sweep_file;
+
+pub use sweep_file::*;

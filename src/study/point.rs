@@ -1,0 +1,140 @@
+//! One point of a sweep: keep it, reclassify it, continue it or start it, and what the
+//! sweep will cost before it runs.
+//!
+//! A point's folder is a run folder (`protocol::run_folder`). Its `summary.json` for the
+//! same configuration means it is finished and kept; one whose configuration differs only in
+//! `[order]` is reclassified from its kept `frames.txt` (the trajectory does not depend on
+//! the classifier); otherwise it continues from its checkpoint when that was written for the
+//! same configuration, and starts from its random placement when not.
+
+use crate::config::Config;
+use crate::io::atomic::write_atomic;
+use crate::protocol::checkpoint;
+use crate::protocol::run::RunSummary;
+use crate::protocol::run_folder::{describe_config, random_start, run_in_folder};
+use crate::study::{particle_steps, reclassify};
+use std::fs;
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+/// What happened to a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PointOutcome {
+    /// Its summary was already there, for this configuration.
+    Kept,
+    /// Its summary was recomputed from its kept frames under a new `[order]`.
+    Reclassified,
+    /// It ran (from its checkpoint or from the start) to the end.
+    Finished,
+}
+
+impl PointOutcome {
+    pub fn verb(self) -> &'static str {
+        match self {
+            PointOutcome::Kept => "kept",
+            PointOutcome::Reclassified => "reclassified",
+            PointOutcome::Finished => "finished",
+        }
+    }
+}
+
+/// Bring the point in `dir` to its end under `config` (see the module doc). `stop` ends it
+/// early with a checkpoint; `resume_hint` is the command the error message offers then.
+pub fn run_point(
+    config: &Config,
+    dir: &Path,
+    checkpoint_every: Option<u64>,
+    stop: &AtomicBool,
+    resume_hint: &str,
+) -> Result<(PointOutcome, RunSummary), String> {
+    if let Ok(text) = fs::read_to_string(dir.join("summary.json")) {
+        if let Ok(summary) = serde_json::from_str::<RunSummary>(&text) {
+            if summary.config == *config {
+                return Ok((PointOutcome::Kept, summary));
+            }
+            let frames = fs::read_to_string(dir.join("frames.txt")).unwrap_or_default();
+            if let Some(new) = reclassify(&summary, config, &frames) {
+                let json = serde_json::to_string_pretty(&new).expect("summary serialises");
+                write_atomic(&dir.join("config.toml"), describe_config(config).as_bytes())
+                    .and_then(|()| {
+                        write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())
+                    })
+                    .map_err(|e| format!("{}: {e}", dir.display()))?;
+                return Ok((PointOutcome::Reclassified, new));
+            }
+        }
+    }
+    let resumed = fs::read(dir.join(checkpoint::FILE_NAME))
+        .ok()
+        .and_then(|b| checkpoint::decode(&b).ok())
+        .filter(|p| p.config == *config);
+    let progress = match resumed {
+        Some(p) => p,
+        None => random_start(config)?,
+    };
+    let summary = run_in_folder(
+        progress,
+        dir,
+        true,
+        checkpoint_every,
+        stop,
+        resume_hint,
+        true,
+    )?;
+    Ok((PointOutcome::Finished, summary))
+}
+
+/// Measured cost per particle-step on one core of the 2-core reference machine
+/// (`reports/performance.md`), dry and wet, for the estimate printed before a sweep.
+pub const NS_PER_PARTICLE_STEP_DRY: f64 = 9.0;
+pub const NS_PER_PARTICLE_STEP_WET: f64 = 26.0;
+
+/// Estimated core-hours of running `configs` to their end.
+pub fn estimated_core_hours(configs: &[&Config]) -> f64 {
+    configs
+        .iter()
+        .map(|c| {
+            let ns = if c.capillary.wet {
+                NS_PER_PARTICLE_STEP_WET
+            } else {
+                NS_PER_PARTICLE_STEP_DRY
+            };
+            particle_steps(c) * ns * 1e-9
+        })
+        .sum::<f64>()
+        / 3600.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_finished_point_is_kept_and_one_with_a_new_classifier_is_reclassified() {
+        let dir = std::env::temp_dir().join(format!("swirl-point-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        let mut config = Config::default();
+        config.system.disks = 20;
+        config.protocol.cycles = 1;
+        config.drive.period = 2.0;
+        config.drive.amplitude = 0.2;
+        let stop = AtomicBool::new(false);
+        let (first, ran) = run_point(&config, &dir, None, &stop, "again").unwrap();
+        assert_eq!(first, PointOutcome::Finished);
+        let (second, kept) = run_point(&config, &dir, None, &stop, "again").unwrap();
+        assert_eq!(second, PointOutcome::Kept);
+        assert_eq!(kept.checksum, ran.checksum);
+        config.order.window = 0.03;
+        let (third, re) = run_point(&config, &dir, None, &stop, "again").unwrap();
+        assert_eq!(third, PointOutcome::Reclassified);
+        assert_eq!(re.checksum, ran.checksum, "the trajectory is not rerun");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn the_estimate_is_particle_steps_times_the_measured_rate() {
+        let c = Config::default();
+        let hours = estimated_core_hours(&[&c]);
+        assert_eq!(hours, particle_steps(&c) * 9e-9 / 3600.0);
+    }
+}
