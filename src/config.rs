@@ -326,19 +326,73 @@ impl fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {}
 
-/// The paper's symbols accepted by `--set`, with the field each one names.
-pub const SYMBOLS: &[(&str, &str)] = &[
-    ("A", "drive.amplitude"),
-    ("P", "drive.period"),
-    ("N", "system.disks"),
-    ("R", "system.container_radius"),
-    ("gamma_b", "bottom.damping"),
-    ("wet", "capillary.wet"),
-    ("C", "capillary.strength"),
-    ("r_crit", "capillary.rupture_distance"),
-    ("seed", "seed"),
-    ("cycles", "protocol.cycles"),
+/// One of the paper's symbols: what `--set` and sweep files accept, the field it names, and
+/// how figures label it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Symbol {
+    pub symbol: &'static str,
+    pub key: &'static str,
+    pub label: &'static str,
+}
+
+/// The paper's symbols: the one table that `--set`, sweep files, results and figures use.
+pub const SYMBOLS: &[Symbol] = &[
+    Symbol {
+        symbol: "A",
+        key: "drive.amplitude",
+        label: "A / σ",
+    },
+    Symbol {
+        symbol: "P",
+        key: "drive.period",
+        label: "P / t0",
+    },
+    Symbol {
+        symbol: "N",
+        key: "system.disks",
+        label: "N",
+    },
+    Symbol {
+        symbol: "R",
+        key: "system.container_radius",
+        label: "R / σ",
+    },
+    Symbol {
+        symbol: "gamma_b",
+        key: "bottom.damping",
+        label: "γ_b",
+    },
+    Symbol {
+        symbol: "wet",
+        key: "capillary.wet",
+        label: "wet",
+    },
+    Symbol {
+        symbol: "C",
+        key: "capillary.strength",
+        label: "C",
+    },
+    Symbol {
+        symbol: "r_crit",
+        key: "capillary.rupture_distance",
+        label: "r_crit / σ",
+    },
+    Symbol {
+        symbol: "seed",
+        key: "seed",
+        label: "seed",
+    },
+    Symbol {
+        symbol: "cycles",
+        key: "protocol.cycles",
+        label: "cycles",
+    },
 ];
+
+/// The symbol of the table, by its symbol or by its dotted key.
+pub fn symbol(name: &str) -> Option<&'static Symbol> {
+    SYMBOLS.iter().find(|s| s.symbol == name || s.key == name)
+}
 
 impl Config {
     /// Parse a TOML document; `origin` names it in error messages, which read
@@ -732,15 +786,15 @@ fn suggestion(message: &str) -> String {
 pub fn resolve_key(key: &str) -> Result<Vec<String>, ConfigError> {
     let dotted = SYMBOLS
         .iter()
-        .find(|(symbol, _)| *symbol == key)
-        .map(|(_, path)| *path)
+        .find(|s| s.symbol == key)
+        .map(|s| s.key)
         .unwrap_or(key);
     let known = all_keys();
     if known.iter().any(|k| k == dotted) {
         return Ok(dotted.split('.').map(str::to_owned).collect());
     }
     let mut candidates: Vec<&str> = known.iter().map(String::as_str).collect();
-    candidates.extend(SYMBOLS.iter().map(|(s, _)| *s));
+    candidates.extend(SYMBOLS.iter().map(|s| s.symbol));
     let nearest = candidates
         .iter()
         .min_by_key(|c| strsim::levenshtein(c, key))

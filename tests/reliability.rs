@@ -352,7 +352,13 @@ fn damaged_or_foreign_checkpoints_are_refused_with_a_reason() {
     let header_end = good.iter().position(|&b| b == b'\n').unwrap();
     let mut other_version = b"swirl-checkpoint-v1 swirl=0.0.1 sha256=00".to_vec();
     other_version.extend_from_slice(&good[header_end..]);
+    // A well-formed checkpoint whose world's drive period disagrees with its configuration:
+    // two sources of truth that differ.
+    let mut two_periods = progress.clone();
+    two_periods.world.container.period *= 2.0;
+    let two_periods = checkpoint::encode(&two_periods);
     for (bytes, words) in [
+        (&two_periods[..], "container or time step differs"),
         (&flipped[..], "corrupted"),
         (truncated, "corrupted"),
         (&other_version[..], "swirl 0.0.1"),

@@ -1,5 +1,5 @@
 //! The benchmark systems are what their names say (the benches and `swirl bench` build them
-//! with this same code, `src/scenario.rs`).
+//! with this same code, `src/bench/scenario.rs`).
 
 use swirl::analysis::order::{fractions, OrderAnalysis};
 use swirl::bench::scenario::{contacts_per_disk, Scenario};

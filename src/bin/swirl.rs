@@ -9,11 +9,12 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use swirl::analysis::order::OrderAnalysis;
 use swirl::config::Config;
-use swirl::engine::state::Disks;
 use swirl::io::atomic::write_atomic;
 use swirl::io::xyz;
 use swirl::protocol::init::{check_inside_container, random_positions};
-use swirl::protocol::run_folder::{describe_config, random_start, run_in_folder};
+use swirl::protocol::run_folder::{
+    describe_config, random_start, read_checkpoint, run_in_folder, snapshot_start,
+};
 
 #[path = "swirl/study.rs"]
 mod study;
@@ -341,7 +342,6 @@ fn read_snapshot(path: &Path) -> Result<xyz::SnapshotDisks, String> {
 
 fn run(args: RunArgs) -> Result<(), String> {
     use swirl::protocol::checkpoint;
-    use swirl::protocol::run::RunProgress;
     // Ctrl-C and SIGTERM only raise this flag; the run stops at the next step boundary.
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
@@ -350,16 +350,8 @@ fn run(args: RunArgs) -> Result<(), String> {
     }
 
     let (progress, out) = if let Some(dir) = &args.resume {
+        let progress = read_checkpoint(dir)?;
         let path = dir.join(checkpoint::FILE_NAME);
-        let bytes = fs::read(&path).map_err(|e| {
-            format!(
-                "{}: {e}; --resume needs the output folder of a run started with \
-                 --checkpoint-every (or one stopped by Ctrl-C or SIGTERM)",
-                path.display()
-            )
-        })?;
-        let progress =
-            checkpoint::decode(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
         let c = &args.config;
         if c.config.is_some() || !c.set.is_empty() || c.paper || args.cycles.is_some() {
             let mut extra = Vec::new();
@@ -386,25 +378,9 @@ fn run(args: RunArgs) -> Result<(), String> {
             extra.push(format!("system.disks={}", s.positions.len()));
         }
         let config = effective_config(&args.config, &extra)?;
-        let progress = match snapshot {
-            Some(s) => {
-                let path = args.init.as_ref().expect("snapshot implies --init");
-                check_inside_container(&config, &s.positions)
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
-                let mut disks = Disks::at_rest(
-                    s.positions,
-                    config.system.disk_diameter,
-                    config.system.disk_mass,
-                );
-                if let Some(v) = s.velocities {
-                    disks.velocity = v;
-                }
-                if let Some(w) = s.spins {
-                    disks.spin = w;
-                }
-                RunProgress::start(&config, disks, &format!("snapshot {}", path.display()))
-            }
-            None => random_start(&config)?,
+        let progress = match (snapshot, &args.init) {
+            (Some(s), Some(path)) => snapshot_start(&config, s, path)?,
+            _ => random_start(&config)?,
         };
         (progress, args.out.clone())
     };
@@ -513,28 +489,7 @@ fn validate(args: ValidateArgs) -> Result<(), String> {
 
 fn collide(args: CollideArgs) -> Result<(), String> {
     use swirl::config::NormalLaw;
-    use swirl::validation::impact::{law_name, run_impact, ImpactSetup, Target};
-    use swirl::validation::reference::{
-        hertz_elastic, linear_impact, normal_impact, rigid_oblique, LinearEnding,
-    };
-    if !(args.speed.is_finite() && args.speed > 0.0) {
-        return Err(format!(
-            "--speed: must be a finite number > 0, got {}",
-            args.speed
-        ));
-    }
-    if !(args.angle.is_finite() && (0.0..90.0).contains(&args.angle)) {
-        return Err(format!(
-            "--angle: must be in [0, 90) degrees, got {}",
-            args.angle
-        ));
-    }
-    if !args.spin.is_finite() {
-        return Err(format!("--spin: must be finite, got {}", args.spin));
-    }
-    if !(0.0..1.0).contains(&args.phase) {
-        return Err(format!("--phase: must be in [0, 1), got {}", args.phase));
-    }
+    use swirl::validation::collide::{collide, CollideRequest};
     let mut config = Config::default()
         .with_overrides(&args.set)
         .map_err(|e| e.to_string())?;
@@ -544,183 +499,22 @@ fn collide(args: CollideArgs) -> Result<(), String> {
     };
     config.contact.clamp_normal = args.clamp;
     config.validate().map_err(|e| e.to_string())?;
-    let target = if args.wall {
-        Target::Wall
-    } else {
-        Target::Disk
+    let request = CollideRequest {
+        wall: args.wall,
+        speed: args.speed,
+        angle_deg: args.angle,
+        spin: args.spin,
+        phase: args.phase,
     };
-    let mut setup = ImpactSetup::new(&config, target, args.speed);
-    setup.angle_deg = args.angle;
-    setup.spin = args.spin;
-    setup.phase = args.phase;
-    let out = run_impact(&setup);
-    if !out.duration.is_finite() {
-        return Err("the contact did not end within 100 time units".into());
-    }
-    let contact = setup.normal_contact();
-    let ode = normal_impact(&contact, args.speed);
-    let closed_form = match (contact.law, contact.damping == 0.0) {
-        (NormalLaw::Linear, _) => {
-            let ending = if contact.clamped {
-                LinearEnding::Force
-            } else {
-                LinearEnding::Overlap
-            };
-            let (t_c, e) = linear_impact(
-                contact.stiffness,
-                contact.damping,
-                contact.effective_mass,
-                ending,
-            );
-            let d = swirl::validation::reference::linear_max_overlap(
-                contact.stiffness,
-                contact.damping,
-                contact.effective_mass,
-                args.speed,
-            );
-            Some((t_c, e, Some(d)))
-        }
-        (NormalLaw::Hertz, true) => {
-            let (t_c, d) = hertz_elastic(
-                contact.stiffness,
-                contact.effective_mass,
-                contact.diameter,
-                args.speed,
-            );
-            Some((t_c, 1.0, Some(d)))
-        }
-        _ => None,
-    };
-    let radius = 0.5 * config.system.disk_diameter;
-    let v_t = args.speed * args.angle.to_radians().tan();
-    let tangential_reference = (args.wall && (v_t != 0.0 || args.spin != 0.0)).then(|| {
-        let (v_t_after, spin_after, slip_after) = rigid_oblique(
-            args.speed,
-            v_t,
-            args.spin,
-            radius,
-            ode.restitution,
-            config.wall.friction,
-            0.0,
-        );
-        serde_json::json!({
-            "theory": "rigid-body impulse theory with Coulomb friction, beta_t = 0, e_n from the ODE",
-            "tangential_velocity_after": v_t_after,
-            "spin_after": spin_after,
-            "slip_after": slip_after,
-        })
-    });
-    let report = serde_json::json!({
-        "law": law_name(contact.law),
-        "clamped": contact.clamped,
-        "target": if args.wall { "wall" } else { "disk" },
-        "speed": args.speed,
-        "angle_deg": args.angle,
-        "spin": args.spin,
-        "time_step": out.time_step,
-        "measured": out,
-        "reference_ode": {
-            "solver": "ode_solvers DOP853, rtol 1e-13",
-            "duration": ode.duration,
-            "normal_restitution": ode.restitution,
-            "max_overlap": ode.max_overlap,
-        },
-        "reference_closed_form": closed_form.map(|(t_c, e, d)| serde_json::json!({
-            "duration": t_c, "normal_restitution": e, "max_overlap": d,
-        })),
-        "reference_tangential": tangential_reference,
-    });
+    let collision = collide(&config, &request)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("JSON"));
-        return Ok(());
-    }
-    println!(
-        "{} impact, {} law{}, v_n = {}, angle {}°, spin {}, dt = {:.4e} ({} steps in contact)",
-        if args.wall {
-            "disk–wall"
-        } else {
-            "disk–disk"
-        },
-        law_name(contact.law),
-        if contact.clamped { " (clamped)" } else { "" },
-        args.speed,
-        args.angle,
-        args.spin,
-        out.time_step,
-        out.contact_steps
-    );
-    println!(
-        "{:<28} {:>16} {:>16} {:>16}",
-        "quantity", "engine", "ODE", "closed form"
-    );
-    let cf = |k: usize| -> String {
-        match closed_form {
-            Some((t, e, d)) => match k {
-                0 => format!("{t:.9e}"),
-                1 => format!("{e:.9}"),
-                _ => d.map_or("-".into(), |d| format!("{d:.9e}")),
-            },
-            None => "-".into(),
-        }
-    };
-    println!(
-        "{:<28} {:>16.9e} {:>16.9e} {:>16}",
-        "contact duration",
-        out.duration,
-        ode.duration,
-        cf(0)
-    );
-    println!(
-        "{:<28} {:>16.9} {:>16.9} {:>16}",
-        "normal restitution e_n",
-        out.normal_restitution,
-        ode.restitution,
-        cf(1)
-    );
-    println!(
-        "{:<28} {:>16.9e} {:>16.9e} {:>16}",
-        "largest overlap",
-        out.max_overlap,
-        ode.max_overlap,
-        cf(2)
-    );
-    if let Some(t) = &tangential_reference {
-        let v_ref = t["tangential_velocity_after"].as_f64().unwrap_or(f64::NAN);
         println!(
-            "{:<28} {:>16.9} {:>16} {:>16.9}",
-            "tangential velocity after", out.tangential_velocity_after, "-", v_ref
+            "{}",
+            serde_json::to_string_pretty(&collision.report).expect("JSON")
         );
-        if let Some(e_t) = out.tangential_restitution {
-            println!(
-                "{:<28} {:>16.9} {:>16} {:>16.9}",
-                "tangential restitution e_t",
-                e_t,
-                "-",
-                v_ref / v_t
-            );
-        }
-        println!(
-            "{:<28} {:>16.9} {:>16} {:>16.9}",
-            "rebound spin",
-            out.spin_after,
-            "-",
-            t["spin_after"].as_f64().unwrap_or(f64::NAN)
-        );
-        println!(
-            "{:<28} {:>16.9} {:>16} {:>16.9}",
-            "contact-point slip after",
-            out.slip_after,
-            "-",
-            t["slip_after"].as_f64().unwrap_or(f64::NAN)
-        );
-        println!("(tangential closed form: rigid-body impulse theory with β_t = 0; the compliant DEM contact rebounds tangentially, β_t ≈ 0.89, see reports/validation)");
     } else {
-        println!("{:<28} {:>16.9}", "rebound spin", out.spin_after);
+        print!("{}", collision.table);
     }
-    println!(
-        "{:<28} {:>16.9e} -> {:.9e}",
-        "kinetic energy", out.energy_before, out.energy_after
-    );
     Ok(())
 }
 
@@ -750,7 +544,7 @@ fn bench(args: BenchArgs) -> Result<(), String> {
         })?;
         if args.config.config.is_some() || !args.config.set.is_empty() || args.config.paper {
             return Err(format!(
-                "the scenario '{name}' fixes its own configuration (src/scenario.rs); \
+                "the scenario '{name}' fixes its own configuration (src/bench/scenario.rs); \
                  --config and --set apply to the default state point or to --init"
             ));
         }
@@ -782,7 +576,7 @@ fn bench(args: BenchArgs) -> Result<(), String> {
         (system, world, stepper)
     };
     if let Some(path) = &args.lammps_data {
-        let half_width = 2.0 * (world.container.radius + world.container.amplitude);
+        let half_width = swirl::io::lammps::box_half_width(&world);
         write_atomic(
             path,
             swirl::io::lammps::write_data(&world, half_width).as_bytes(),

@@ -81,6 +81,12 @@ pub struct Container {
 }
 
 impl Container {
+    /// Drive cycles `t/P` completed at time `t`: the one place it is computed.
+    #[inline]
+    pub fn cycles(&self, time: f64) -> f64 {
+        time / self.period
+    }
+
     /// Centre position at time `t` (sine and cosine from `libm`, for portable bits).
     pub fn centre(&self, time: f64) -> Vec2 {
         let (sin, cos) = libm::sincos(2.0 * PI * time / self.period);
@@ -122,6 +128,11 @@ impl World {
 
     pub fn time(&self) -> f64 {
         self.step as f64 * self.time_step
+    }
+
+    /// `t/P` now.
+    pub fn cycles(&self) -> f64 {
+        self.container.cycles(self.time())
     }
 }
 

@@ -5,6 +5,12 @@ use crate::engine::state::World;
 use std::f64::consts::PI;
 use std::fmt::Write;
 
+/// The half-width of a square box around the origin that holds the container wherever the
+/// drive takes it, with a margin of one radius plus amplitude: `2 (R + A)`.
+pub fn box_half_width(world: &World) -> f64 {
+    2.0 * (world.container.radius + world.container.amplitude)
+}
+
 /// The disks of `world` as a LAMMPS data file: one atom type, diameter and density per
 /// atom (2D: `density = m / (π r²)`, so LAMMPS gets the same mass), positions at z = 0,
 /// and a `Velocities` section with `v` and the spin `ω_z`. The box is a square of half-width

@@ -42,7 +42,7 @@ pub fn write_frame(world: &World, orders: &[DiskOrder]) -> String {
         s,
         "Properties=species:S:1:id:I:1:pos:R:3:velo:R:2:omega:R:1:q6:R:1:neighbors:I:1:class:S:1 \
          Time={t:.10} cycle={:.6} step={} container_centre=\"{:.10} {:.10}\" container_radius={} pbc=\"F F F\"",
-        t / world.container.period,
+        world.cycles(),
         world.step,
         c.x,
         c.y,

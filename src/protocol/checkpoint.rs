@@ -74,6 +74,17 @@ pub fn decode(bytes: &[u8]) -> Result<RunProgress, String> {
             "checkpoint is inconsistent (disk count differs from its configuration)".into(),
         );
     }
+    // The configuration is the one source of truth: the world's container (radius,
+    // amplitude, period) and time step must be what it builds.
+    if progress.world.container != progress.config.container()
+        || progress.world.time_step.to_bits() != progress.config.time_step().to_bits()
+    {
+        return Err(
+            "checkpoint is inconsistent (its container or time step differs from what its \
+             configuration gives)"
+                .into(),
+        );
+    }
     Ok(progress)
 }
 

@@ -271,7 +271,7 @@ fn take_sample(
         Sample {
             step: world.step,
             time,
-            cycle: time / config.drive.period,
+            cycle: world.cycles(),
             f_hex: f.hexagonal,
             f_sq: f.square,
             kinetic_energy: world.disks.kinetic_energy(),

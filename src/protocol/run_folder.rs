@@ -16,11 +16,11 @@
 
 use crate::analysis::order::{DiskOrder, OrderAnalysis};
 use crate::config::Config;
-use crate::engine::state::{Disks, World};
+use crate::engine::state::{Container, Disks, World};
 use crate::io::atomic::write_atomic;
 use crate::io::{picture, xyz};
 use crate::protocol::checkpoint;
-use crate::protocol::init::random_positions;
+use crate::protocol::init::{check_inside_container, random_positions};
 use crate::protocol::run::{
     run as continue_run, Observer, RunControl, RunOutcome, RunProgress, RunSummary, Sample,
 };
@@ -55,6 +55,46 @@ pub fn random_start(config: &Config) -> Result<RunProgress, String> {
         config,
         disks,
         &format!("random (seed {})", config.seed),
+    ))
+}
+
+/// The checkpoint of the run folder `dir`, for `swirl run --resume`.
+pub fn read_checkpoint(dir: &Path) -> Result<RunProgress, String> {
+    let path = dir.join(checkpoint::FILE_NAME);
+    let bytes = fs::read(&path).map_err(|e| {
+        format!(
+            "{}: {e}; --resume needs the output folder of a run started with \
+             --checkpoint-every (or one stopped by Ctrl-C or SIGTERM)",
+            path.display()
+        )
+    })?;
+    checkpoint::decode(&bytes).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// A run about to start from the disks of a snapshot read from `path`, with its
+/// velocities and spins when it has them; disks outside the container are refused.
+pub fn snapshot_start(
+    config: &Config,
+    snapshot: xyz::SnapshotDisks,
+    path: &Path,
+) -> Result<RunProgress, String> {
+    check_inside_container(config, &snapshot.positions)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut disks = Disks::at_rest(
+        snapshot.positions,
+        config.system.disk_diameter,
+        config.system.disk_mass,
+    );
+    if let Some(v) = snapshot.velocities {
+        disks.velocity = v;
+    }
+    if let Some(w) = snapshot.spins {
+        disks.spin = w;
+    }
+    Ok(RunProgress::start(
+        config,
+        disks,
+        &format!("snapshot {}", path.display()),
     ))
 }
 
@@ -117,7 +157,7 @@ pub fn run_in_folder(
                  continue with: {resume_hint}",
                 p.world.step,
                 p.total_steps(),
-                p.world.step as f64 / config.steps_per_cycle() as f64,
+                p.world.cycles(),
                 out.join(checkpoint::FILE_NAME).display(),
             ))
         }
@@ -147,7 +187,8 @@ pub struct FileSink {
     rows: Vec<String>,
     last_write: std::time::Instant,
     image_size: u32,
-    period: f64,
+    container: Container,
+    time_step: f64,
     steps_per_cycle: u64,
     bar: ProgressBar,
     /// `frames.txt`, appended to at every sample of the averaging window (sweeps only).
@@ -191,7 +232,8 @@ impl FileSink {
             rows: samples.iter().map(series_row).collect(),
             last_write: std::time::Instant::now(),
             image_size: config.output.image_size,
-            period: config.drive.period,
+            container: config.container(),
+            time_step: config.time_step(),
             steps_per_cycle: config.steps_per_cycle(),
             bar,
             frames: None,
@@ -278,11 +320,11 @@ impl Observer for FileSink {
         }
         self.bar.set_length(total);
         self.bar.set_position(step);
-        let cycle = step as f64 / self.steps_per_cycle as f64;
+        let time = step as f64 * self.time_step;
         let cycles = total / self.steps_per_cycle;
         self.bar.set_message(format!(
-            "{cycle:.2}/{cycles}, t = {:.1} | {:.0} steps/s",
-            cycle * self.period,
+            "{:.2}/{cycles}, t = {time:.1} | {:.0} steps/s",
+            self.container.cycles(time),
             self.bar.per_sec()
         ));
     }

@@ -2,10 +2,13 @@
 //! points on all cores (`runner`), one point's keep / reclassify / resume policy (`point`),
 //! the figures (`plot`) and the classification sensitivity (`sensitivity`).
 
+pub mod folder;
 pub mod plot;
 pub mod point;
 pub mod runner;
 pub mod sensitivity;
+pub mod slurm;
+pub mod sweep;
 pub mod sweep_file;
 
 pub use sweep_file::*;

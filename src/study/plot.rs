@@ -26,15 +26,12 @@ pub struct FigureFile {
 
 /// The label of a plot key.
 pub fn key_label(key: &str) -> &str {
-    match key {
-        "P" => "P / t0",
-        "A" => "A / σ",
-        "gamma_b" => "γ_b",
-        "N" => "N",
-        "filling_fraction" => "f_f",
-        "f_hex" => "f_hex",
-        "f_sq" => "f_sq",
-        other => other,
+    match crate::config::symbol(key) {
+        Some(s) => s.label,
+        None => match key {
+            "filling_fraction" => "f_f",
+            other => other,
+        },
     }
 }
 

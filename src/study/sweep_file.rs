@@ -345,6 +345,17 @@ impl Plan {
     }
 
     /// The points of shard `shard` (every `n`th point, starting at `k − 1`).
+    /// Add `extra` settings to every point after the common ones (the fidelity's and the
+    /// file's), before the point's own values.
+    pub fn insert_common(&mut self, extra: &[String]) {
+        for p in &mut self.points {
+            let at = p.sets.len() - p.own;
+            for (k, e) in extra.iter().enumerate() {
+                p.sets.insert(at + k, e.clone());
+            }
+        }
+    }
+
     pub fn shard(&self, shard: Shard) -> Vec<&Point> {
         self.points
             .iter()
@@ -454,14 +465,15 @@ impl ResultRow {
     /// The value of a plot key: `P`, `A`, `gamma_b`, `N`, `filling_fraction`, `seed`, `wet`,
     /// `f_hex`, `f_sq`.
     pub fn get(&self, key: &str) -> Option<f64> {
+        let key = crate::config::symbol(key).map_or(key, |s| s.key);
         Some(match key {
-            "P" | "drive.period" => self.period,
-            "A" | "drive.amplitude" => self.amplitude,
-            "gamma_b" | "bottom.damping" => self.gamma_b,
-            "N" | "system.disks" => self.disks as f64,
+            "drive.period" => self.period,
+            "drive.amplitude" => self.amplitude,
+            "bottom.damping" => self.gamma_b,
+            "system.disks" => self.disks as f64,
             "filling_fraction" | "f_f" => self.filling_fraction,
             "seed" => self.seed as f64,
-            "wet" => f64::from(u8::from(self.wet)),
+            "capillary.wet" => f64::from(u8::from(self.wet)),
             "f_hex" => self.f_hex,
             "f_sq" => self.f_sq,
             _ => return None,

@@ -8,6 +8,7 @@
 //! same functions in [`cases`].
 
 pub mod cases;
+pub mod collide;
 pub mod impact;
 pub mod plot;
 pub mod reference;

@@ -1,0 +1,317 @@
+//! A sweep folder: its plan, its results files (whole or shards), its point folders, and
+//! what is made from them (the merged results, the figures, the frames for reclassifying).
+//!
+//! ```text
+//! DIR/plan.json                     the grid (a folder holds one sweep, never two)
+//! DIR/sweep.toml                    the sweep file, when the sweep came from one
+//! DIR/results.csv                   one row per finished point (or results-shard-K-of-N.csv)
+//! DIR/sweep.json                    the finished points' checksums
+//! DIR/points/NAME/                  each point's run folder (protocol::run_folder)
+//! ```
+
+use crate::config::Config;
+use crate::io::atomic::write_atomic;
+use crate::protocol::run::RunSummary;
+use crate::study::{self, Plan, PlotSpec, ResultRow, SweepFile};
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// Write DIR/plan.json, or check that the folder already holds this very plan: results of
+/// another sweep are never mixed in or overwritten.
+pub fn claim_folder(out: &Path, plan: &Plan) -> Result<(), String> {
+    let path = out.join("plan.json");
+    let json = serde_json::to_string_pretty(plan).expect("plans serialise") + "\n";
+    if let Ok(existing) = fs::read_to_string(&path) {
+        if existing != json {
+            let other = serde_json::from_str::<Plan>(&existing)
+                .map(|p| format!("`{}` at {} fidelity", p.title, p.fidelity.name()))
+                .unwrap_or_else(|_| "an unreadable plan".into());
+            return Err(format!(
+                "{} holds another sweep ({other}); its finished points would not match this \
+                 one. Use another --out, or remove the folder.",
+                out.display()
+            ));
+        }
+        return Ok(());
+    }
+    write_atomic(&path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Every results file of a sweep folder: results.csv and the shards'.
+pub fn results_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let entries = fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut files: Vec<PathBuf> = entries
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
+                n == "results.csv" || (n.starts_with("results-shard-") && n.ends_with(".csv"))
+            })
+        })
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+pub fn read_plan(dir: &Path) -> Result<Plan, String> {
+    let path = dir.join("plan.json");
+    let text = fs::read_to_string(&path).map_err(|e| {
+        format!(
+            "{}: {e} (is {} a swirl sweep folder?)",
+            path.display(),
+            dir.display()
+        )
+    })?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// What [`merge_folders`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Merged {
+    /// The joined results.csv.
+    pub path: PathBuf,
+    pub rows: usize,
+    pub points: usize,
+    pub files: usize,
+    /// Points of the plan without a row yet.
+    pub missing: Vec<String>,
+}
+
+/// Join the results files of `dirs` (folders of one sweep) in grid order into
+/// `out`/results.csv (default: the first folder). Folders of different sweeps are refused;
+/// what is there is written even when points are missing.
+pub fn merge_folders(dirs: &[PathBuf], out: Option<&Path>) -> Result<Merged, String> {
+    let plan = read_plan(&dirs[0])?;
+    let mut sources = Vec::new();
+    for dir in dirs {
+        let other = read_plan(dir)?;
+        if other != plan {
+            return Err(format!(
+                "{} and {} hold different sweeps (their plan.json differ)",
+                dirs[0].display(),
+                dir.display()
+            ));
+        }
+        for file in results_files(dir)? {
+            let text = fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+            let origin = file.display().to_string();
+            let rows = study::parse_results(&text, &origin)?;
+            sources.push((origin, rows));
+        }
+    }
+    let files = sources.len();
+    let rows = study::merge_rows(sources)?;
+    let out = out.map_or_else(|| dirs[0].clone(), Path::to_path_buf);
+    fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    if out != dirs[0] {
+        for name in ["plan.json", "sweep.toml"] {
+            if let Ok(bytes) = fs::read(dirs[0].join(name)) {
+                write_atomic(&out.join(name), &bytes)
+                    .map_err(|e| format!("{}: {e}", out.display()))?;
+            }
+        }
+    }
+    let path = out.join("results.csv");
+    write_atomic(&path, study::results_csv(&rows).as_bytes())
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let missing: Vec<String> = plan
+        .points
+        .iter()
+        .filter(|p| !rows.iter().any(|r| r.index == p.index))
+        .map(|p| p.name.clone())
+        .collect();
+    Ok(Merged {
+        path,
+        rows: rows.len(),
+        points: plan.points.len(),
+        files,
+        missing,
+    })
+}
+
+/// DIR/results.csv, parsed.
+pub fn read_results(dir: &Path) -> Result<Vec<ResultRow>, String> {
+    let path = dir.join("results.csv");
+    let text = fs::read_to_string(&path).map_err(|e| {
+        format!(
+            "{}: {e} (run `swirl sweep … --out {}` first, or `swirl merge` for shards)",
+            path.display(),
+            dir.display()
+        )
+    })?;
+    study::parse_results(&text, &path.display().to_string())
+}
+
+/// DIR/sweep.toml, parsed.
+pub fn read_sweep_file(dir: &Path) -> Result<SweepFile, String> {
+    let path = dir.join("sweep.toml");
+    let text = fs::read_to_string(&path).map_err(|e| {
+        format!(
+            "{}: {e} (swirl plot draws sweeps made from a sweep file)",
+            path.display()
+        )
+    })?;
+    SweepFile::parse(&text, &path.display().to_string())
+}
+
+/// The configuration a point ran with (its summary.json, else its config.toml).
+pub fn point_config(point_dir: &Path) -> Result<Config, String> {
+    let summary = point_dir.join("summary.json");
+    if let Ok(text) = fs::read_to_string(&summary) {
+        if let Ok(s) = serde_json::from_str::<RunSummary>(&text) {
+            return Ok(s.config);
+        }
+    }
+    let path = point_dir.join("config.toml");
+    let text = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Config::from_toml(&text, &path.display().to_string()).map_err(|e| e.to_string())
+}
+
+/// "A = 7, P = 120" from a point name "A=7_P=120_seed=1".
+pub fn point_label(name: &str) -> String {
+    name.split('_')
+        .filter(|p| !p.starts_with("seed="))
+        .map(|p| p.replacen('=', " = ", 1))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Draw the figures of the sweep in `dir` (its sweep file's `[plot]`, from results.csv and,
+/// for snapshot panels, the points' snapshots) into `out` (default: `dir`); returns the
+/// files written.
+pub fn plot_folder(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> {
+    use crate::study::PlotKind;
+    let file = read_sweep_file(dir)?;
+    let spec = file.plot.clone().ok_or_else(|| {
+        format!(
+            "{}: the sweep file has no [plot] section",
+            dir.join("sweep.toml").display()
+        )
+    })?;
+    let rows = read_results(dir)?;
+    if rows.is_empty() {
+        return Err(format!(
+            "{}: no finished points to draw",
+            dir.join("results.csv").display()
+        ));
+    }
+    let out = out.map_or_else(|| dir.to_path_buf(), Path::to_path_buf);
+    fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut files = crate::study::plot::figures(&spec, &rows, &file.title)?;
+    if spec.kind == PlotKind::Snapshots {
+        files.push(snapshot_panel(dir, &spec, &rows, &file.title)?);
+    }
+    let mut written = Vec::new();
+    for f in &files {
+        let path = out.join(&f.name);
+        write_atomic(&path, &f.contents).map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+fn snapshot_panel(
+    dir: &Path,
+    spec: &PlotSpec,
+    rows: &[ResultRow],
+    title: &str,
+) -> Result<crate::study::plot::FigureFile, String> {
+    use crate::analysis::order::{fractions, OrderAnalysis};
+    use crate::engine::state::Disks;
+    // The figure's cycles that the runs reached, and each run's last cycle (the paper's
+    // "after 100 cycles" is the last snapshot at any fidelity).
+    let longest = rows.iter().map(|r| r.cycles).max().unwrap_or(0);
+    let mut cycles: Vec<u64> = spec
+        .cycles
+        .iter()
+        .copied()
+        .filter(|&c| c <= longest)
+        .chain(rows.iter().map(|r| r.cycles))
+        .collect();
+    cycles.sort_unstable();
+    cycles.dedup();
+    let mut tiles: Vec<Vec<Option<crate::study::plot::Tile>>> = Vec::new();
+    for row in rows {
+        let point_dir = dir.join("points").join(&row.point);
+        let config = point_config(&point_dir)?;
+        let mut line = Vec::new();
+        for &cycle in &cycles {
+            let path = point_dir.join(format!("snapshot-cycle-{cycle:04}.xyz"));
+            let Ok(text) = fs::read_to_string(&path) else {
+                line.push(None);
+                continue;
+            };
+            let snap = crate::io::xyz::read_frame(&text)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            let orders = OrderAnalysis::default().analyze(&snap.positions, &config.order);
+            let f = fractions(&orders);
+            let disks = Disks::at_rest(
+                snap.positions,
+                config.system.disk_diameter,
+                config.system.disk_mass,
+            );
+            let mut world = config.world(disks);
+            world.step = cycle * config.steps_per_cycle();
+            let png = crate::io::picture::render_png(&world, &orders, 460)?;
+            line.push(Some((
+                png,
+                format!("f_hex = {:.2}, f_sq = {:.2}", f.hexagonal, f.square),
+            )));
+        }
+        tiles.push(line);
+    }
+    let labels: Vec<String> = rows.iter().map(|r| point_label(&r.point)).collect();
+    let svg = crate::study::plot::snapshot_panel_svg(
+        title,
+        &crate::study::plot::fidelity_line(rows),
+        &labels,
+        &cycles,
+        &|r, c| tiles[r][c].clone(),
+    );
+    Ok(crate::study::plot::FigureFile {
+        name: "snapshots.svg".into(),
+        contents: svg.into_bytes(),
+    })
+}
+
+/// Every point with kept frames in the sweep folders `dirs`, its fractions measured under
+/// each of `classifiers`; and a line for each folder or point skipped (no results, no
+/// frames).
+pub fn measure_folders(
+    dirs: &[PathBuf],
+    classifiers: &[crate::study::sensitivity::Classifier],
+) -> Result<(Vec<crate::study::sensitivity::PointFractions>, Vec<String>), String> {
+    use crate::study::sensitivity::PointFractions;
+    let mut skipped = Vec::new();
+    let mut points: Vec<PointFractions> = Vec::new();
+    for dir in dirs {
+        let Ok(rows) = read_results(dir) else {
+            skipped.push(format!("skipping {}: no results.csv", dir.display()));
+            continue;
+        };
+        let sweep = dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        for row in rows {
+            let path = dir.join("points").join(&row.point).join("frames.txt");
+            let Ok(text) = fs::read_to_string(&path) else {
+                skipped.push(format!("skipping {}: no frames", path.display()));
+                continue;
+            };
+            let frames = crate::io::frames::parse_frames(&text);
+            if frames.is_empty() {
+                continue;
+            }
+            let config = point_config(&dir.join("points").join(&row.point))?;
+            points.push(PointFractions::measure(
+                &sweep,
+                row,
+                &frames,
+                &config.order,
+                classifiers,
+            ));
+        }
+    }
+    Ok((points, skipped))
+}
