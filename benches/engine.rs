@@ -1,4 +1,4 @@
-//! Criterion benches of the engine on the four standard systems of `src/scenario.rs`
+//! Criterion benches of the engine on the four standard systems of `src/bench/scenario.rs`
 //! (250 disks each): the default dry state point from its random start, the same after the
 //! cluster has formed, a wet bridged cluster, and a pile pressed against the wall. For each:
 //! the pair-force pass, one full time step, the neighbour rebuild and the q6 analysis.

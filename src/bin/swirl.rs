@@ -164,7 +164,7 @@ struct SensitivityArgs {
 struct BenchArgs {
     #[command(flatten)]
     config: ConfigArgs,
-    /// One of the benchmark scenarios (src/scenario.rs): random-start, clustered,
+    /// One of the benchmark scenarios (src/bench/scenario.rs): random-start, clustered,
     /// wet-cluster, pressed-pile. Without it (and without --init): the configured state point
     /// from its random start.
     #[arg(long, conflicts_with = "init")]

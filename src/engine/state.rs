@@ -87,16 +87,25 @@ impl Container {
         time / self.period
     }
 
-    /// Centre position at time `t` (sine and cosine from `libm`, for portable bits).
+    /// The drive's phase `φ = 2π t/P` at time `t`: the one place it is computed, from
+    /// [`Container::cycles`].
+    #[inline]
+    pub fn phase(&self, time: f64) -> f64 {
+        2.0 * PI * self.cycles(time)
+    }
+
+    /// Centre position at time `t`, `A (sin φ, cos φ)` (sine and cosine from `libm`, for
+    /// portable bits).
     pub fn centre(&self, time: f64) -> Vec2 {
-        let (sin, cos) = libm::sincos(2.0 * PI * time / self.period);
+        let (sin, cos) = libm::sincos(self.phase(time));
         Vec2::new(self.amplitude * sin, self.amplitude * cos)
     }
 
-    /// Velocity of the wall and the bottom at time `t`, `dr_c/dt`.
+    /// Velocity of the wall and the bottom at time `t`, `dr_c/dt = A ω (cos φ, −sin φ)` with
+    /// `ω = 2π/P`.
     pub fn velocity(&self, time: f64) -> Vec2 {
         let omega = 2.0 * PI / self.period;
-        let (sin, cos) = libm::sincos(omega * time);
+        let (sin, cos) = libm::sincos(self.phase(time));
         Vec2::new(self.amplitude * omega * cos, -self.amplitude * omega * sin)
     }
 }
