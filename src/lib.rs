@@ -36,9 +36,9 @@
 //! ```
 
 // Layers, lowest first: `engine` (state, contact laws, forces, neighbours, the step) knows
-// nothing above it; `analysis` measures states; `config` is the input format and builds
-// the engine's types; `protocol` runs one state point; `study` runs many; `validation`
-// checks the engine against theory; `bench` measures its speed; `io` reads and writes files.
+// nothing above it; `config` is the input format and builds the engine's types; `analysis`
+// measures states; `io` reads and writes files; `protocol` runs one state point; `study`
+// runs many; `validation` checks the engine against theory; `bench` measures its speed.
 pub mod analysis;
 pub mod bench;
 pub mod config;

@@ -4,4 +4,5 @@ pub mod atomic;
 pub mod frames;
 pub mod lammps;
 pub mod picture;
+pub mod svg;
 pub mod xyz;

@@ -3,8 +3,8 @@
 //! names the fidelity and protocol it was made with.
 
 use crate::analysis::statistics;
+use crate::io::svg::{self, escape};
 use crate::study::{PlotKind, PlotSpec, ResultRow};
-use crate::validation::plot::escape;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -14,9 +14,6 @@ const LEFT: f64 = 80.0;
 const RIGHT: f64 = 150.0;
 const TOP: f64 = 62.0;
 const BOTTOM: f64 = 56.0;
-const COLOURS: [&str; 7] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b",
-];
 
 /// A figure file: its name and its contents.
 pub struct FigureFile {
@@ -89,12 +86,7 @@ impl Scale {
     }
     fn ticks(&self) -> Vec<f64> {
         let raw = (self.hi - self.lo) / 6.0;
-        let mag = 10f64.powf(raw.log10().floor());
-        let step = [1.0, 2.0, 2.5, 5.0, 10.0]
-            .iter()
-            .map(|m| m * mag)
-            .find(|s| *s >= raw)
-            .unwrap_or(10.0 * mag);
+        let step = svg::nice_step(raw, &[1.0, 2.0, 2.5, 5.0, 10.0]);
         let mut t = (self.lo / step).ceil() * step;
         let mut out = Vec::new();
         while t <= self.hi + 1e-9 * step {
@@ -124,11 +116,7 @@ fn frame(
 ) -> (f64, f64) {
     let plot_w = WIDTH - LEFT - RIGHT;
     let plot_h = HEIGHT - TOP - BOTTOM;
-    let _ = writeln!(
-        out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    svg::open(out, WIDTH, HEIGHT, 12);
     let _ = writeln!(
         out,
         r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
@@ -263,7 +251,7 @@ pub fn curves_svg(
     let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
     let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
     for (k, (s, points)) in curves.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
+        let colour = svg::colour(k);
         let line: Vec<String> = points
             .iter()
             .map(|p| format!("{:.1},{:.1}", px(p.x), py(p.y)))
@@ -310,7 +298,7 @@ pub fn curves_svg(
         WIDTH - RIGHT + 12.0,
         TOP + 18.0 * curves.len() as f64 + 24.0
     );
-    out.push_str("</svg>\n");
+    svg::close(&mut out);
     out
 }
 
@@ -421,7 +409,7 @@ pub fn diagram_svg(rows: &[ResultRow], x: &str, y: &str, quantity: &str, title: 
         TOP - 8.0,
         escape(key_label(quantity))
     );
-    out.push_str("</svg>\n");
+    svg::close(&mut out);
     out
 }
 
@@ -519,9 +507,12 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
     );
     let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
     let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
-    for (k, (quantity, stats, colour)) in [("f_hex", &hex, COLOURS[2]), ("f_sq", &sq, COLOURS[1])]
-        .iter()
-        .enumerate()
+    for (k, (quantity, stats, colour)) in [
+        ("f_hex", &hex, svg::PALETTE[2]),
+        ("f_sq", &sq, svg::PALETTE[1]),
+    ]
+    .iter()
+    .enumerate()
     {
         let shift = if k == 0 { -0.12 } else { 0.12 };
         for (i, s) in stats.iter().enumerate() {
@@ -567,7 +558,7 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
         WIDTH - RIGHT + 12.0,
         TOP + 60.0
     );
-    out.push_str("</svg>\n");
+    svg::close(&mut out);
     out
 }
 
@@ -612,11 +603,7 @@ pub fn snapshot_panel_svg(
     let w = left + cycles.len() as f64 * (size + gap) + gap;
     let h = top + row_labels.len() as f64 * (size + 36.0) + 10.0;
     let mut out = String::new();
-    let _ = writeln!(
-        out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="13">"#
-    );
-    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    svg::open(&mut out, w, h, 13);
     let _ = writeln!(
         out,
         r#"<text x="{:.1}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
@@ -678,7 +665,7 @@ pub fn snapshot_panel_svg(
         r##"<text x="10" y="{:.1}" font-size="11" fill="#555">green: hexagonal, red: square, black: disordered (q6 classification)</text>"##,
         h - 4.0
     );
-    out.push_str("</svg>\n");
+    svg::close(&mut out);
     out
 }
 

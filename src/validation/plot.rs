@@ -2,6 +2,7 @@
 //! markers, linear or logarithmic axes, a legend.
 
 use super::Figure;
+use crate::io::svg::{self, escape};
 use std::fmt::Write;
 
 const WIDTH: f64 = 760.0;
@@ -10,9 +11,6 @@ const LEFT: f64 = 90.0;
 const RIGHT: f64 = 20.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 60.0;
-const COLOURS: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
-];
 
 struct Axis {
     lo: f64,
@@ -68,12 +66,7 @@ impl Axis {
         } else {
             let span = self.hi - self.lo;
             let raw = span / 6.0;
-            let mag = 10f64.powf(raw.log10().floor());
-            let step = [1.0, 2.0, 5.0, 10.0]
-                .iter()
-                .map(|m| m * mag)
-                .find(|s| *s >= raw)
-                .unwrap_or(10.0 * mag);
+            let step = svg::nice_step(raw, &[1.0, 2.0, 5.0, 10.0]);
             let mut t = (self.lo / step).ceil() * step;
             let mut out = Vec::new();
             while t <= self.hi + 1e-9 * step {
@@ -93,13 +86,6 @@ impl Axis {
     }
 }
 
-/// Text made safe for SVG (also used by the study figures).
-pub(crate) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
 /// The figure as an SVG document.
 pub fn svg(figure: &Figure) -> String {
     let xs = figure
@@ -117,11 +103,7 @@ pub fn svg(figure: &Figure) -> String {
     let px = |x: f64| LEFT + x_axis.fraction(x) * plot_w;
     let py = |y: f64| TOP + (1.0 - y_axis.fraction(y)) * plot_h;
     let mut out = String::new();
-    let _ = writeln!(
-        out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    svg::open(&mut out, WIDTH, HEIGHT, 12);
     let _ = writeln!(
         out,
         r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
@@ -174,7 +156,7 @@ pub fn svg(figure: &Figure) -> String {
             && (!figure.log_y || p.1 > 0.0)
     };
     for (k, series) in figure.series.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
+        let colour = svg::colour(k);
         if series.line {
             let points: Vec<String> = series
                 .points
@@ -214,7 +196,7 @@ pub fn svg(figure: &Figure) -> String {
         16.0 * figure.series.len() as f64 + 4.0
     );
     for (k, series) in figure.series.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
+        let colour = svg::colour(k);
         let ly = TOP + 14.0 + 16.0 * k as f64;
         let lx = LEFT + 10.0;
         if series.line {
@@ -238,6 +220,6 @@ pub fn svg(figure: &Figure) -> String {
             escape(&series.label)
         );
     }
-    out.push_str("</svg>\n");
+    svg::close(&mut out);
     out
 }
