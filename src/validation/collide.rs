@@ -248,3 +248,77 @@ pub fn collide(config: &Config, request: &CollideRequest) -> Result<Collision, S
     );
     Ok(Collision { report, table })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn request() -> CollideRequest {
+        CollideRequest {
+            wall: true,
+            speed: 1.0,
+            angle_deg: 0.0,
+            spin: 0.0,
+            phase: 0.0,
+        }
+    }
+
+    #[test]
+    fn requests_out_of_range_name_their_argument() {
+        let c = Config::default();
+        for (bad, name) in [
+            (
+                CollideRequest {
+                    speed: -1.0,
+                    ..request()
+                },
+                "--speed",
+            ),
+            (
+                CollideRequest {
+                    angle_deg: 90.0,
+                    ..request()
+                },
+                "--angle",
+            ),
+            (
+                CollideRequest {
+                    spin: f64::NAN,
+                    ..request()
+                },
+                "--spin",
+            ),
+            (
+                CollideRequest {
+                    phase: 1.0,
+                    ..request()
+                },
+                "--phase",
+            ),
+        ] {
+            let err = collide(&c, &bad).unwrap_err();
+            assert!(err.starts_with(name), "{err}");
+        }
+    }
+
+    #[test]
+    fn an_oblique_wall_impact_reports_the_impulse_theory_beside_the_ode() {
+        let c = Config::default();
+        let r = CollideRequest {
+            angle_deg: 30.0,
+            ..request()
+        };
+        let out = collide(&c, &r).unwrap();
+        assert!(out.report["reference_tangential"].is_object());
+        let e = out.report["measured"]["normal_restitution"]
+            .as_f64()
+            .unwrap();
+        let ode = out.report["reference_ode"]["normal_restitution"]
+            .as_f64()
+            .unwrap();
+        // Case 04's bound on e_n for a wall impact resolved by at least 50 steps (this one
+        // has 289): the velocity-Verlet error of e, 2e-4.
+        assert!((e - ode).abs() < 2e-4, "engine {e}, ODE {ode}");
+        assert!(out.table.contains("tangential restitution e_t"));
+    }
+}
