@@ -79,6 +79,8 @@ pub struct Batch {
     shear: [f64; BATCH],
     /// 1.0 when a bridge existed before the step.
     bridge: [f64; BATCH],
+    /// 1.0 when the pair touched at the previous step.
+    contact_before: [f64; BATCH],
     // outputs
     fx: [f64; BATCH],
     fy: [f64; BATCH],
@@ -112,6 +114,7 @@ impl Default for Batch {
             effective_mass: z,
             shear: z,
             bridge: z,
+            contact_before: z,
             fx: z,
             fy: z,
             torque_i: z,
@@ -233,16 +236,19 @@ fn pair_pass(
         batch.effective_mass[n] = effective_mass[k];
         batch.shear[n] = entry.history.shear_displacement;
         batch.bridge[n] = if entry.history.bridge { 1.0 } else { 0.0 };
+        batch.contact_before[n] = if entry.history.contact { 1.0 } else { 0.0 };
         batch.len = n + 1;
         if batch.len == BATCH {
             evaluate(model, time_step, batch);
-            apply(batch, entries, force, torque, advance, stats);
+            tally(batch, stats);
+            apply(batch, entries, force, torque, advance);
             batch.len = 0;
         }
     }
     if batch.len > 0 {
         evaluate(model, time_step, batch);
-        apply(batch, entries, force, torque, advance, stats);
+        tally(batch, stats);
+        apply(batch, entries, force, torque, advance);
         batch.len = 0;
     }
 }
@@ -335,14 +341,72 @@ fn redo_marked_lanes(model: &ContactModel, dt: f64, b: &mut Batch) {
     }
 }
 
-/// Forces, torques, counters and histories of the batch, in key order.
+/// The step statistics of the batch: contacts, sliding, bridges and the events against
+/// the histories before the step, summed over the lanes without branches (compiled for AVX2
+/// when the CPU has it).
+fn tally(b: &Batch, stats: &mut StepStats) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { tally_avx2(b, stats) };
+            return;
+        }
+    }
+    tally_lanes(b, stats);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn tally_avx2(b: &Batch, stats: &mut StepStats) {
+    tally_lanes(b, stats);
+}
+
+#[inline(always)]
+fn tally_lanes(b: &Batch, stats: &mut StepStats) {
+    let n = b.len.min(BATCH);
+    let on = |x: f64| usize::from(x != 0.0);
+    let (mut contacts, mut sliding, mut made, mut broken) = (0, 0, 0, 0);
+    let (mut bridges, mut formed, mut ruptured) = (0, 0, 0);
+    for k in 0..n {
+        let (c, c0) = (on(b.in_contact[k]), on(b.contact_before[k]));
+        let (g, g0) = (on(b.bridge_after[k]), on(b.bridge[k]));
+        contacts += c;
+        sliding += on(b.sliding[k]);
+        made += c & (1 - c0);
+        broken += (1 - c) & c0;
+        bridges += g;
+        formed += g & (1 - g0);
+        ruptured += (1 - g) & g0;
+    }
+    // Only contacts enter the largest overlap (−∞ leaves the running maximum, which starts
+    // at 0 and so is never NaN, unchanged).
+    let mut max_overlap = stats.max_pair_overlap;
+    for k in 0..n {
+        let overlap = if b.in_contact[k] != 0.0 {
+            b.relative_overlap[k]
+        } else {
+            f64::NEG_INFINITY
+        };
+        max_overlap = max_overlap.max(overlap);
+    }
+    stats.contacts += contacts;
+    stats.sliding += sliding;
+    stats.contacts_made += made;
+    stats.contacts_broken += broken;
+    stats.bridges += bridges;
+    stats.bridges_formed += formed;
+    stats.bridges_ruptured += ruptured;
+    stats.max_pair_overlap = max_overlap;
+}
+
+/// Forces, torques and histories of the batch, in key order.
 fn apply(
     b: &Batch,
     entries: &mut [PairEntry],
     force: &mut [Vec2],
     torque: &mut [f64],
     advance: bool,
-    stats: &mut StepStats,
 ) {
     let n_disks = force.len();
     let torque = &mut torque[..n_disks];
@@ -359,24 +423,11 @@ fn apply(
         force[j].y -= b.fy[k];
         torque[i] += b.torque_i[k];
         torque[j] += b.torque_j[k];
-        let contact = b.in_contact[k] != 0.0;
-        let bridge = b.bridge_after[k] != 0.0;
-        let before = entry.history;
-        if contact {
-            stats.contacts += 1;
-            stats.max_pair_overlap = stats.max_pair_overlap.max(b.relative_overlap[k]);
-        }
-        stats.sliding += usize::from(b.sliding[k] != 0.0);
-        stats.contacts_made += usize::from(contact && !before.contact);
-        stats.contacts_broken += usize::from(!contact && before.contact);
-        stats.bridges += usize::from(bridge);
-        stats.bridges_formed += usize::from(bridge && !before.bridge);
-        stats.bridges_ruptured += usize::from(!bridge && before.bridge);
         if advance {
             entry.history = PairHistory {
                 shear_displacement: b.shear_after[k],
-                bridge,
-                contact,
+                bridge: b.bridge_after[k] != 0.0,
+                contact: b.in_contact[k] != 0.0,
             };
         }
     }
