@@ -5,4 +5,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/slurm-localhost.sh
-cargo test --release --test slurm -- --ignored --nocapture 2>&1 | tee reports/paper/slurm.log
+cargo test --release --test acceptance slurm:: -- --ignored --nocapture 2>&1 | tee reports/paper/slurm.log

@@ -1,5 +1,5 @@
 //! The standard systems of the benchmarks, built by the same code that the tests check
-//! (`tests/scenario.rs`), so a bench measures the system its name promises.
+//! (`tests/acceptance/scenario.rs`), so a bench measures the system its name promises.
 //!
 //! All four have the default 250 disks:
 //! - [`Scenario::RandomStart`]: the default dry state point (A = 7, P = 120) from its random

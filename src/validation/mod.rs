@@ -9,6 +9,7 @@
 
 pub mod cases;
 pub mod collide;
+pub mod fit;
 pub mod impact;
 pub mod plot;
 pub mod reference;

@@ -15,7 +15,7 @@
 //! 3. **Apply**: the forces, torques, step statistics and new histories go back in key
 //!    order.
 //!
-//! The result is the scalar law bit for bit (proptests in `tests/pair_pass.rs`), and the
+//! The result is the scalar law bit for bit (proptests in `tests/acceptance/pair_pass.rs`), and the
 //! order of the force sums is the one of the scalar loop.
 
 use crate::engine::contact::{

@@ -77,10 +77,10 @@ pub fn golden_summary(config: &Config, steps: u64) -> Value {
     })
 }
 
-/// The committed snapshot of a golden run (`tests/snapshots/`), as JSON.
+/// The committed snapshot of a golden run (`tests/acceptance/snapshots/`), as JSON.
 pub fn committed_snapshot(name: &str) -> Option<Value> {
     let path = format!(
-        "{}/tests/snapshots/validation_golden__golden_{}.snap",
+        "{}/tests/acceptance/snapshots/acceptance__validation_golden__golden_{}.snap",
         env!("CARGO_MANIFEST_DIR"),
         name.replace('-', "_")
     );

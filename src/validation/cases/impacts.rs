@@ -1,5 +1,6 @@
 //! Cases 1–5: normal impacts of a pair and on the wall, oblique impacts on the wall.
 
+use super::super::fit;
 use super::super::impact::{run_impact, ImpactOutcome, ImpactSetup, Target};
 use super::super::reference::{
     hertz_elastic, linear_impact, linear_max_overlap, normal_impact, rigid_sliding,
@@ -185,6 +186,15 @@ pub fn hertz_elastic_sweep(report: &mut CaseReport, target: Target, prefix: &str
         analytic_d.push((v, d_max));
         e_err.push((v, (out.normal_restitution - 1.0).abs().max(1e-16)));
     }
+    // Hertz: t_c ∝ v^(−1/5). A fit that cannot be made reads NaN and fails the check.
+    let (speeds, durations): (Vec<f64>, Vec<f64>) = measured_t.iter().copied().unzip();
+    let exponent = fit::power_law(&speeds, &durations).map_or(f64::NAN, |f| f.exponent);
+    report.check(
+        format!("exponent of t_c(v), {name}, least squares over the sweep"),
+        -0.2,
+        exponent,
+        "duration_exponent",
+    );
     report.figures.push(Figure {
         file: format!("{prefix}-duration.svg"),
         title: format!("Undamped Hertz, {name}: contact duration and largest overlap"),

@@ -1,5 +1,6 @@
 //! Case 9: velocity Verlet: order of convergence, energy, momentum.
 
+use super::super::fit;
 use super::super::reference::hertz_elastic;
 use super::super::{CaseReport, Figure, Series};
 use crate::config::Config;
@@ -102,6 +103,15 @@ pub fn run(report: &mut CaseReport) {
             "order_ratio",
         );
     }
+    let steps: Vec<f64> = (0..errors.len()).map(|k| 0.5f64.powi(k as i32)).collect();
+    // A fit that cannot be made (an error of exactly 0) reads NaN and fails the check.
+    let order = fit::power_law(&steps, &errors).map_or(f64::NAN, |f| f.exponent);
+    report.check(
+        "order of convergence, squeezed system, least squares over dt0 … dt0/8",
+        2.0,
+        order,
+        "fitted_order",
+    );
     report.figures.push(Figure {
         file: "integrator-convergence.svg".into(),
         title: "Velocity Verlet, smooth squeezed system: position error after 2000 dt0".into(),

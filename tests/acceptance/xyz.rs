@@ -1,7 +1,7 @@
 //! Extended XYZ: our own frames read back; files other tools write are accepted; malformed
 //! files are rejected with a line number.
 
-mod common;
+use crate::common;
 
 use swirl::analysis::order::OrderAnalysis;
 use swirl::config::Config;

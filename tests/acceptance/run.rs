@@ -1,7 +1,5 @@
 //! Determinism: same configuration and seed, same bits; and a golden run pinned by insta.
 
-mod common;
-
 use swirl::config::Config;
 use swirl::engine::state::Disks;
 use swirl::protocol::init::random_positions;

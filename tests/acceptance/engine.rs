@@ -1,6 +1,6 @@
 //! The engine as a whole on small scenarios with known answers.
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use swirl::config::Config;

@@ -15,7 +15,7 @@ use swirl::protocol::checkpoint;
 use swirl::protocol::init::random_positions;
 use swirl::protocol::run::{run, Observer, RunControl, RunOutcome, RunProgress, Sample};
 
-mod common;
+use crate::common;
 use common::swirl;
 
 fn scratch(name: &str) -> PathBuf {

@@ -1,7 +1,7 @@
 //! The neighbour search finds exactly the pairs an O(N²) search finds, and the Verlet list
 //! never misses a contact or a live bridge during a run.
 
-mod common;
+use crate::common;
 
 use proptest::prelude::*;
 use swirl::config::Config;

@@ -1,7 +1,7 @@
 //! Studies end to end on tiny points: a sweep file, its shards and their merge, the Slurm
 //! job-array script, the figures and the classification sensitivity.
 
-mod common;
+use crate::common;
 
 use common::{results_physics as rows, swirl};
 use std::path::PathBuf;

@@ -1,7 +1,7 @@
 //! `swirl sweep`: every combination of the varied values, on all cores, and a killed sweep
 //! keeps every finished point when it is run again.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

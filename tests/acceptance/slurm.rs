@@ -1,10 +1,10 @@
 //! `swirl sweep --slurm` on a real Slurm: the job array runs and the merged results equal a
 //! local sweep's. Needs `sbatch` and a running cluster, so it is ignored by default; start a
 //! single-node one with `scripts/slurm-localhost.sh`, then run
-//! `cargo test --release --test slurm -- --ignored --nocapture` (`.ci/run` does this when it
+//! `cargo test --release --test acceptance slurm:: -- --ignored --nocapture` (`.ci/run` does this when it
 //! finds Slurm running).
 
-mod common;
+use crate::common;
 
 use common::{results_physics as physics, swirl};
 use std::process::Command;

@@ -1,5 +1,5 @@
 //! Validation cases 11 and 12: determinism and golden swirling runs (insta). Run in release
-//! (`cargo test --release`) and in debug (`cargo test --test validation_golden`, in CI): the
+//! (`cargo test --release`) and in debug (`cargo test --test acceptance validation_golden::`, in CI): the
 //! same snapshots must pass in both.
 
 use swirl::validation::cases;

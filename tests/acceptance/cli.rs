@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-mod common;
+use crate::common;
 use common::swirl;
 
 fn scratch(name: &str) -> PathBuf {
