@@ -1,6 +1,6 @@
 //! The typed configuration of one state point.
 //!
-//! Every parameter of the model (`MODEL.md`, Table I of the paper) lives here, with the
+//! Every parameter of the model (`docs/MODEL.md`, Table I of the paper) lives here, with the
 //! paper's value as its default. The configuration is read from TOML, overridden field by
 //! field with `--set key=value` (by full dotted path or by the paper's symbol), checked for
 //! physical consistency, and written back as TOML that reads in again unchanged.

@@ -3,7 +3,7 @@
 //! With the polar angle of every bond at `θ = π/2` (the paper's "θ = 0" would give
 //! `q6 = 1` for any structure) only even `m` survive, and with
 //! `ψ_m = (1/N_b) Σ_j exp(i m φ_ij)`
-//! `q6 = sqrt((100 + 210|ψ_2|² + 252|ψ_4|² + 462|ψ_6|²) / 1024)` (VALIDATION.md §6).
+//! `q6 = sqrt((100 + 210|ψ_2|² + 252|ψ_4|² + 462|ψ_6|²) / 1024)` (docs/VALIDATION.md §6).
 //! The powers `exp(i m φ)` come from the bond's unit vector by complex multiplication, so
 //! no transcendental function is needed.
 

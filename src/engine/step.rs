@@ -2,7 +2,7 @@
 //!
 //! Velocity-dependent forces (dashpots, the slip that loads the tangential springs, the
 //! bottom drag) use the half-step velocities available when forces are computed, as LAMMPS
-//! does: this lags the damping by dt/2 and makes impacts first order in dt (VALIDATION.md
+//! does: this lags the damping by dt/2 and makes impacts first order in dt (docs/VALIDATION.md
 //! §7). Forces are accumulated in a fixed order (pairs by key, then the wall and the bottom
 //! disk by disk), so the same state gives the same bits.
 

@@ -243,7 +243,7 @@ pub enum LinearEnding {
     Force,
 }
 
-/// Closed form of a linear spring–dashpot impact (VALIDATION.md §1):
+/// Closed form of a linear spring–dashpot impact (docs/VALIDATION.md §1):
 /// `ω0² = k/m`, `b = γ/2`, `ω² = ω0² − b²`; ending at `δ = 0`: `t_c = π/ω`; ending at
 /// `F = 0` the three branches of Schwager & Pöschel (2007); in both `e = exp(−b t_c)`.
 /// Returns `(t_c, e)`.
@@ -286,7 +286,7 @@ pub fn linear_max_overlap(stiffness: f64, damping: f64, effective_mass: f64, v: 
     v / omega * (-b * t).exp() * (omega * t).sin()
 }
 
-/// Undamped Hertz impact (Hertz; VALIDATION.md §2) with `K = k/sqrt(d)`:
+/// Undamped Hertz impact (Hertz; docs/VALIDATION.md §2) with `K = k/sqrt(d)`:
 /// `δ_max = (5 m v²/(4K))^{2/5}` and
 /// `t_c = 2 sqrt(π) Γ(7/5)/Γ(9/10) · δ_max/v`. Returns `(t_c, δ_max)`.
 pub fn hertz_elastic(stiffness: f64, effective_mass: f64, diameter: f64, v: f64) -> (f64, f64) {
@@ -297,7 +297,7 @@ pub fn hertz_elastic(stiffness: f64, effective_mass: f64, diameter: f64, v: f64)
 }
 
 /// The viscoelastic variable `η = β v^{1/5}` with `β = γ m^{3/5} k^{−3/5} d^{−1/5}`
-/// (Schwager & Pöschel 2008; VALIDATION.md §3).
+/// (Schwager & Pöschel 2008; docs/VALIDATION.md §3).
 pub fn viscoelastic_eta(
     stiffness: f64,
     damping: f64,
@@ -315,7 +315,7 @@ pub fn viscoelastic_c1() -> f64 {
 
 /// Restitution of the damped Hertz contact from its series in `η^{1/2}`:
 /// two terms (Ramírez, Pöschel, Brilliantov & Schwager 1999, `1 − C1 η + C2 η²`,
-/// `C2 = 3 C1²/5`) or the longer series of VALIDATION.md §3 (`h_6 = −0.5229`,
+/// `C2 = 3 C1²/5`) or the longer series of docs/VALIDATION.md §3 (`h_6 = −0.5229`,
 /// `h_8 = 0.34`, and for the clamped force `h_5 = 4/15`, `h_7 = −0.461`; the published
 /// Schwager–Pöschel values are 0.267 and −0.523).
 pub fn viscoelastic_series(eta: f64, clamped: bool, two_terms: bool) -> f64 {
@@ -332,7 +332,7 @@ pub fn viscoelastic_series(eta: f64, clamped: bool, two_terms: bool) -> f64 {
     e
 }
 
-/// Rigid-body impulse theory of a disk (`I = m r²/2`) hitting a flat wall (VALIDATION.md
+/// Rigid-body impulse theory of a disk (`I = m r²/2`) hitting a flat wall (docs/VALIDATION.md
 /// §4.1, Walton 1993): incoming normal speed `v_n`, tangential velocity `v_t`, spin `ω0`,
 /// normal restitution `e_n`, friction `μ`, tangential restitution `β_t` of the contact
 /// point. Returns `(v_t', ω', u')` with the slip `u = v_t + ω r`.
@@ -376,7 +376,7 @@ pub fn rigid_sliding(
 }
 
 /// The exact outcome of the synchronized contact (`k_t = k_n/3`, `γ_t = γ_n/3`;
-/// VALIDATION.md §4.2): `u'/u0 = max(−e_n, 1 − 3μ(1 + e_n)/tan θ)`, for an impact without
+/// docs/VALIDATION.md §4.2): `u'/u0 = max(−e_n, 1 − 3μ(1 + e_n)/tan θ)`, for an impact without
 /// spin at incidence `θ` from the normal. Returns `u'/u0`.
 pub fn synchronized_slip_ratio(angle: f64, e_n: f64, mu: f64) -> f64 {
     (-e_n).max(1.0 - 3.0 * mu * (1.0 + e_n) / angle.tan())
@@ -400,7 +400,7 @@ mod tests {
 
     #[test]
     fn ode_reproduces_the_tabulated_viscoelastic_restitution() {
-        // VALIDATION.md §3, quoted to 7 decimals: half a unit of the 7th decimal.
+        // docs/VALIDATION.md §3, quoted to 7 decimals: half a unit of the 7th decimal.
         let r = normal_impact(&hertz(0.5, 60.0, false), 1.0);
         assert!((r.restitution - 0.9886093).abs() < 5e-8, "{r:?}");
         let r = normal_impact(&hertz(0.5, 60.0, true), 1.0);
@@ -433,7 +433,7 @@ mod tests {
         let (t_c, e) = linear_impact(1e6, 60.0, 0.5, LinearEnding::Force);
         assert!((r.duration / t_c - 1.0).abs() < 1e-10, "{r:?} {t_c}");
         assert!((r.restitution - e).abs() < 1e-10);
-        // VALIDATION.md §1 numbers, quoted to 8 digits.
+        // docs/VALIDATION.md §1 numbers, quoted to 8 digits.
         assert!((e - 0.93635746).abs() < 5e-9);
     }
 }

@@ -112,7 +112,7 @@ fn collide_prints_the_engine_next_to_the_reference_as_json() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let measured = v["measured"]["normal_restitution"].as_f64().unwrap();
     let reference = v["reference_ode"]["normal_restitution"].as_f64().unwrap();
-    // VALIDATION.md §3: wall e(v = 1) = 0.9827956 unclamped; engine within 2e-4.
+    // docs/VALIDATION.md §3: wall e(v = 1) = 0.9827956 unclamped; engine within 2e-4.
     assert!((reference - 0.9827956).abs() < 5e-8, "{reference}");
     assert!((measured - reference).abs() < 2e-4, "{measured}");
 }

@@ -89,7 +89,7 @@ fn free_impact_conserves_momentum_to_round_off() {
 
 #[test]
 fn wet_pair_at_unit_speed_is_captured_by_its_bridge() {
-    // VALIDATION.md §8: v_in = 1 is captured, largest gap 0.02437 (clamped Hertz + C);
+    // docs/VALIDATION.md §8: v_in = 1 is captured, largest gap 0.02437 (clamped Hertz + C);
     // tolerance 5 % of the gap, well above the dt = t_c/50 error of the separation speed (1e-3).
     let mut config = Config::default();
     config.capillary.wet = true;
@@ -102,7 +102,7 @@ fn wet_pair_at_unit_speed_is_captured_by_its_bridge() {
 
 #[test]
 fn wet_pair_at_three_units_escapes_at_the_speed_energy_balance_predicts() {
-    // VALIDATION.md §8: escapes at 2.177101 (accurate ODE); tolerance 1e-3 relative, the
+    // docs/VALIDATION.md §8: escapes at 2.177101 (accurate ODE); tolerance 1e-3 relative, the
     // velocity-Verlet error at dt = t_c/50 stated there.
     let mut config = Config::default();
     config.capillary.wet = true;
@@ -115,7 +115,7 @@ fn wet_pair_at_three_units_escapes_at_the_speed_energy_balance_predicts() {
 
 #[test]
 fn dry_pair_rebounds_with_the_viscoelastic_restitution() {
-    // VALIDATION.md §3: e(v = 1) = 0.9886093 unclamped (accurate ODE); tolerance 2e-4, the
+    // docs/VALIDATION.md §3: e(v = 1) = 0.9886093 unclamped (accurate ODE); tolerance 2e-4, the
     // velocity-Verlet error at dt = t_c/50 stated in §3.
     let mut config = Config::default();
     let (rel, _, _) = head_on(&mut config, 1.0, 2000);

@@ -1,4 +1,4 @@
-//! q6 values of MODEL.md and VALIDATION.md §6, and the classification rule.
+//! q6 values of docs/MODEL.md and docs/VALIDATION.md §6, and the classification rule.
 
 use approx::assert_relative_eq;
 use swirl::analysis::order::{classify, fractions, q6_of_bonds, OrderAnalysis, OrderClass};
@@ -21,7 +21,7 @@ fn at_degrees(angles: &[f64]) -> Vec<Vec2> {
         .collect()
 }
 
-// Closed forms of VALIDATION.md §6; tolerance 1e-12 (rounding of the bond angles).
+// Closed forms of docs/VALIDATION.md §6; tolerance 1e-12 (rounding of the bond angles).
 const TOL: f64 = 1e-12;
 
 #[test]

@@ -51,7 +51,7 @@ pub fn slip_interval(shear_before: f64, overlap: f64, normal_velocity: f64, time
 /// is `F_t = f (−k_t ξ − γ_t m_eff u_t)`. When `|F_t| > μ |F_n|` (the whole normal force,
 /// spring plus dashpot), the force is set to `μ |F_n| sign(F_t)` and `ξ` rescaled so that
 /// spring plus dashpot give exactly that force, `ξ = −(F_t/f + γ_t m_eff u_t)/k_t`. This
-/// rescaling cannot create energy in oblique impacts (VALIDATION.md §4.3), unlike
+/// rescaling cannot create energy in oblique impacts (docs/VALIDATION.md §4.3), unlike
 /// setting the spring alone to the limit whenever the dashpot causes the excess.
 #[inline(always)]
 pub fn tangential_force(

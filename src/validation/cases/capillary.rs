@@ -161,7 +161,7 @@ pub fn run(report: &mut CaseReport) {
     // Escape threshold of a colliding pair.
     let reference = critical_speed_reference(&config, 0.5);
     report.check(
-        "critical impact speed (ODE + energy balance), against VALIDATION.md §8",
+        "critical impact speed (ODE + energy balance), against docs/VALIDATION.md §8",
         2.027787,
         reference,
         "reference_cross_check",

@@ -11,7 +11,7 @@ use crate::config::{Config, NormalLaw};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Contact phases for phase averages (VALIDATION.md §1: 32 or more random phases).
+/// Contact phases for phase averages (docs/VALIDATION.md §1: 32 or more random phases).
 pub const PHASES: usize = 64;
 
 /// Impact speeds of the sweeps: 13 points, three per decade, from 1e-3 to 10.
@@ -291,7 +291,7 @@ pub fn hertz_damped_sweep(report: &mut CaseReport, target: Target, prefix: &str)
             }
         }
     }
-    // A damping strong enough for the clamp to matter (VALIDATION.md §3, η = 0.3 at v = 1).
+    // A damping strong enough for the clamp to matter (docs/VALIDATION.md §3, η = 0.3 at v = 1).
     let gamma = 1810.0 * if target == Target::Wall { 0.5 } else { 1.0 };
     for clamped in [false, true] {
         let config = hertz_config(gamma, clamped, target);
@@ -383,7 +383,7 @@ fn wall_restitution(config: &Config, v_n: f64) -> f64 {
     normal_impact(&setup.normal_contact(), v_n).restitution
 }
 
-/// The synchronized wall contact of VALIDATION.md §4.2: `k_t = k_n/3`, `γ_t = γ_n/3`,
+/// The synchronized wall contact of docs/VALIDATION.md §4.2: `k_t = k_n/3`, `γ_t = γ_n/3`,
 /// clamped normal force, μ = 0.5.
 pub fn synchronized_config() -> Config {
     let mut c = Config::default();
@@ -468,7 +468,7 @@ pub fn oblique_sweeps(report: &mut CaseReport) {
         (3.0 * mu).atan().to_degrees()
     ));
 
-    // (b) The engine's own wall parameters against VALIDATION.md §4.3 (fine-step DEM).
+    // (b) The engine's own wall parameters against docs/VALIDATION.md §4.3 (fine-step DEM).
     let engine_config = Config::default();
     let table: [(f64, f64, f64); 15] = [
         (5.0, 0.3696, -0.2198),
@@ -614,7 +614,7 @@ pub fn oblique_sweeps(report: &mut CaseReport) {
                 line: true,
             },
             Series {
-                label: "fine-step DEM (VALIDATION.md §4.3)".into(),
+                label: "fine-step DEM (docs/VALIDATION.md §4.3)".into(),
                 points: table_et,
                 line: true,
             },

@@ -121,7 +121,7 @@ pub fn run(report: &mut CaseReport) {
         worst,
         "machine",
     );
-    // θ = 0, the paper's literal reading, gives 1 for every structure (MODEL.md).
+    // θ = 0, the paper's literal reading, gives 1 for every structure (docs/MODEL.md).
     let square = at_degrees(&[0.0, 90.0, 180.0, 270.0]);
     report.check(
         "q6 of the square star at polar angle θ = 0 (the paper's literal text)",
@@ -150,7 +150,7 @@ pub fn run(report: &mut CaseReport) {
         q6_of_bonds(&hexagon),
         "quoted_4_digits",
     );
-    // Closed-form stars (VALIDATION.md §6) and MODEL.md's degenerate motifs.
+    // Closed-form stars (docs/VALIDATION.md §6) and docs/MODEL.md's degenerate motifs.
     report.check(
         "q6 of the 3-bond star = sqrt(562/1024)",
         (562.0f64 / 1024.0).sqrt(),
@@ -172,7 +172,7 @@ pub fn run(report: &mut CaseReport) {
         (&[0.0, 60.0, 120.0, 180.0, 240.0][..], 0.7529),
     ] {
         report.check(
-            format!("q6 of bonds at {angles:?}° (MODEL.md: {value})"),
+            format!("q6 of bonds at {angles:?}° (docs/MODEL.md: {value})"),
             value,
             q6_of_bonds(&at_degrees(angles)),
             "quoted_4_digits",
