@@ -184,6 +184,10 @@ pub struct Output {
     pub snapshot_cycles: Vec<u64>,
     /// Width and height of the PNG snapshots in pixels.
     pub image_size: u32,
+    /// Frames per drive cycle appended to `trajectory.xyz` (one extended XYZ file that OVITO
+    /// plays as an animation); 0 writes none. Frames are taken at the order samples, so the
+    /// value must divide `protocol.samples_per_cycle`.
+    pub trajectory_per_cycle: u64,
 }
 
 impl Default for Config {
@@ -310,6 +314,7 @@ impl Default for Output {
         Output {
             snapshot_cycles: vec![1, 5, 25],
             image_size: 800,
+            trajectory_per_cycle: 0,
         }
     }
 }
@@ -693,8 +698,35 @@ impl Config {
             }
         }
         non_negative("order.window", self.order.window)?;
+        let gap = (self.order.hexagonal_q6 - self.order.square_q6).abs();
+        if 2.0 * self.order.window >= gap {
+            return err(
+                "order.window",
+                &format!(
+                    "is {}, so the hexagonal window around {} and the square window around {} \
+                     overlap (a disk would be both); it must be below half their distance, {:.4}",
+                    self.order.window,
+                    self.order.hexagonal_q6,
+                    self.order.square_q6,
+                    gap / 2.0
+                ),
+            );
+        }
         if self.output.image_size < 16 || self.output.image_size > 8192 {
             return err("output.image_size", "must lie between 16 and 8192 pixels");
+        }
+        let (frames, samples) = (
+            self.output.trajectory_per_cycle,
+            self.protocol.samples_per_cycle,
+        );
+        if frames > 0 && samples % frames != 0 {
+            return err(
+                "output.trajectory_per_cycle",
+                &format!(
+                    "is {frames}, which does not divide protocol.samples_per_cycle = {samples}: \
+                     trajectory frames are taken at the order samples"
+                ),
+            );
         }
         Ok(())
     }

@@ -277,6 +277,11 @@ struct RunArgs {
     /// bit that of the uninterrupted run.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["init", "out"])]
     resume: Option<PathBuf>,
+    /// Also write DIR/trajectory.xyz, FRAMES frames per drive cycle in one extended XYZ file
+    /// that OVITO plays as an animation (the same as --set output.trajectory_per_cycle=FRAMES;
+    /// FRAMES must divide protocol.samples_per_cycle, 20 by default).
+    #[arg(long, value_name = "FRAMES", value_parser = clap::value_parser!(u64).range(1..))]
+    trajectory: Option<u64>,
 }
 
 #[derive(Args)]
@@ -373,6 +378,9 @@ fn run(args: RunArgs) -> Result<(), String> {
         if let Some(c) = args.cycles {
             extra.push(format!("protocol.cycles={c}"));
         }
+        if let Some(f) = args.trajectory {
+            extra.push(format!("output.trajectory_per_cycle={f}"));
+        }
         let snapshot = args.init.as_deref().map(read_snapshot).transpose()?;
         if let Some(s) = &snapshot {
             extra.push(format!("system.disks={}", s.positions.len()));
@@ -414,8 +422,44 @@ fn run(args: RunArgs) -> Result<(), String> {
         summary.extremes.max_disks_outside
     );
     println!("checksum {}", summary.checksum);
-    println!("wrote {}", out.display());
+    print!("{}", describe_outputs(&out));
     Ok(())
+}
+
+/// What a run folder holds, one line a file, for the end of `swirl run`.
+fn describe_outputs(dir: &Path) -> String {
+    let what = |name: &str| -> Option<&'static str> {
+        Some(match name {
+            "summary.json" => "the run's results: f_hex, f_sq, extremes, checksum, configuration",
+            "config.toml" => "the configuration, as `swirl run --config` reads it back",
+            "timeseries.csv" => {
+                "f_hex, f_sq, energies, contacts, bridges at every sample (`swirl plot` draws it)"
+            }
+            "trajectory.xyz" => "every trajectory frame, one extended XYZ file (OVITO plays it)",
+            "checkpoint.swirl" => "the state to continue from (`swirl run --resume`)",
+            "last-good-state.xyz" => "the last healthy state before the run stopped",
+            _ if name.ends_with(".xyz") => {
+                "snapshot: extended XYZ for OVITO and ASE (`swirl analyze` reads it)"
+            }
+            _ if name.ends_with(".png") => "snapshot picture, coloured by class",
+            _ if name.ends_with(".svg") => "figure",
+            _ => return None,
+        })
+    };
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| what(n).is_some())
+        .collect();
+    names.sort();
+    let mut text = format!("wrote {}:\n", dir.display());
+    let width = names.iter().map(String::len).max().unwrap_or(0);
+    for n in &names {
+        text.push_str(&format!("  {n:width$}  {}\n", what(n).unwrap_or_default()));
+    }
+    text
 }
 
 fn analyze(args: AnalyzeArgs) -> Result<(), String> {

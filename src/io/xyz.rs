@@ -1,6 +1,6 @@
 //! Extended XYZ snapshots, as OVITO and ASE read and write them.
 
-use crate::analysis::order::DiskOrder;
+use crate::analysis::order::{DiskOrder, OrderClass};
 use crate::engine::state::World;
 use crate::Vec2;
 use std::fmt::Write as _;
@@ -29,19 +29,39 @@ impl std::fmt::Display for XyzError {
 
 impl std::error::Error for XyzError {}
 
+/// The integer code of a class in the `class` column (OVITO colours by it).
+pub fn class_code(class: OrderClass) -> u8 {
+    match class {
+        OrderClass::Disordered => 0,
+        OrderClass::Hexagonal => 1,
+        OrderClass::Square => 2,
+    }
+}
+
+/// The `Properties` key of every frame swirl writes, named so that both OVITO and ASE read
+/// it right: `pos`; `velo` (3 components: OVITO's Velocity); `momenta` and `masses` (ASE
+/// derives `get_velocities()` from them and ignores `velo`); `omega`, the angular velocity as
+/// a 3-vector with the spin in z (OVITO's Angular Velocity); `radius` (OVITO draws the disks
+/// at their size); then swirl's own `q6`, `neighbors` and `class` (an integer OVITO can
+/// colour by, see [`class_code`]).
+pub const PROPERTIES: &str = "species:S:1:id:I:1:pos:R:3:velo:R:3:momenta:R:3:omega:R:3:\
+radius:R:1:masses:R:1:q6:R:1:neighbors:I:1:class:I:1";
+
 /// The extended XYZ text of a frame: one line per disk with species `X` (a dummy element),
-/// id, position (z = 0), velocity, spin, q6, neighbour count and class. The comment line
-/// carries the time, the cycle `t/P` and the container's centre and radius.
+/// id, position, velocity and momentum (z = 0), angular velocity (0, 0, spin), radius, mass,
+/// q6, neighbour count and class code. The comment line carries the time, the cycle `t/P`,
+/// the step, the container's centre and radius, and the meaning of the class codes.
 pub fn write_frame(world: &World, orders: &[DiskOrder]) -> String {
     let d = &world.disks;
     let t = world.time();
     let c = world.container.centre(t);
-    let mut s = String::with_capacity(120 * (d.len() + 2));
+    let mut s = String::with_capacity(160 * (d.len() + 2));
     let _ = writeln!(s, "{}", d.len());
     let _ = writeln!(
         s,
-        "Properties=species:S:1:id:I:1:pos:R:3:velo:R:2:omega:R:1:q6:R:1:neighbors:I:1:class:S:1 \
-         Time={t:.10} cycle={:.6} step={} container_centre=\"{:.10} {:.10}\" container_radius={} pbc=\"F F F\"",
+        "Properties={PROPERTIES} Time={t:.10} cycle={:.6} step={} \
+         container_centre=\"{:.10} {:.10}\" container_radius={} \
+         class_codes=\"0=disordered 1=hexagonal 2=square\" pbc=\"F F F\"",
         world.cycles(),
         world.step,
         c.x,
@@ -51,16 +71,20 @@ pub fn write_frame(world: &World, orders: &[DiskOrder]) -> String {
     for (i, o) in orders.iter().enumerate().take(d.len()) {
         let _ = writeln!(
             s,
-            "X {} {:.12} {:.12} 0 {:.12e} {:.12e} {:.12e} {:.8} {} {}",
+            "X {} {:.12} {:.12} 0 {:.12e} {:.12e} 0 {:.12e} {:.12e} 0 0 0 {:.12e} {} {} {:.8} {} {}",
             i + 1,
             d.position[i].x,
             d.position[i].y,
             d.velocity[i].x,
             d.velocity[i].y,
+            d.mass[i] * d.velocity[i].x,
+            d.mass[i] * d.velocity[i].y,
             d.spin[i],
+            0.5 * d.diameter[i],
+            d.mass[i],
             o.q6,
             o.neighbors,
-            o.class.name()
+            class_code(o.class)
         );
     }
     s
@@ -147,6 +171,13 @@ pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
                 positions.push(Vec2::new(number(l.pos)?, number(l.pos + 1)?));
                 if let Some(v) = l.velocity {
                     velocities.push(Vec2::new(number(v)?, number(v + 1)?));
+                } else if let (Some(p), Some(m)) = (l.momenta, l.masses) {
+                    // As ASE writes them: velocity = momentum / mass.
+                    let mass = number(m)?;
+                    if !(mass > 0.0) {
+                        return Err(err(line_no, format!("masses: {mass} is not positive")));
+                    }
+                    velocities.push(Vec2::new(number(p)? / mass, number(p + 1)? / mass));
                 }
                 if let Some(w) = l.spin {
                     spins.push(number(w)?);
@@ -166,7 +197,9 @@ pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
             }
         }
     }
-    let has_velocity = layout.as_ref().is_some_and(|l| l.velocity.is_some());
+    let has_velocity = layout
+        .as_ref()
+        .is_some_and(|l| l.velocity.is_some() || (l.momenta.is_some() && l.masses.is_some()));
     let has_spin = layout.as_ref().is_some_and(|l| l.spin.is_some());
     Ok(SnapshotDisks {
         positions,
@@ -180,6 +213,8 @@ struct Layout {
     columns: usize,
     pos: usize,
     velocity: Option<usize>,
+    momenta: Option<usize>,
+    masses: Option<usize>,
     spin: Option<usize>,
 }
 
@@ -187,6 +222,7 @@ impl Layout {
     fn new(props: &[Property]) -> Result<Layout, String> {
         let mut col = 0;
         let (mut pos, mut velocity, mut spin) = (None, None, None);
+        let (mut momenta, mut masses) = (None, None);
         for p in props {
             let name = p.name.to_ascii_lowercase();
             let real = p.kind == 'R';
@@ -199,6 +235,8 @@ impl Layout {
                 {
                     velocity = Some(col)
                 }
+                "momenta" if real && (2..=3).contains(&p.count) => momenta = Some(col),
+                "masses" | "mass" if real && p.count == 1 => masses = Some(col),
                 // A three-component angular velocity keeps its z component.
                 "omega" | "spin" | "angular_velocity" | "angular_velocities" if real => {
                     spin = Some(col + if p.count == 3 { 2 } else { 0 })
@@ -211,6 +249,8 @@ impl Layout {
             columns: col,
             pos: pos.ok_or("Properties has no real `pos` column with 2 or 3 components")?,
             velocity,
+            momenta,
+            masses,
             spin,
         })
     }

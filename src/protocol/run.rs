@@ -131,6 +131,16 @@ pub trait Observer {
     ) -> std::io::Result<()> {
         Ok(())
     }
+    /// The world and its order at every sample (after `sample`); `index` counts the samples
+    /// of the run from 0.
+    fn sampled_state(
+        &mut self,
+        _index: u64,
+        _world: &World,
+        _orders: &[DiskOrder],
+    ) -> std::io::Result<()> {
+        Ok(())
+    }
     /// The world at every sample of the averaging window (after `sample`), for analyses
     /// that reclassify the same trajectory.
     fn frame(&mut self, _world: &World) -> std::io::Result<()> {
@@ -392,6 +402,7 @@ pub fn run(
             let (sample, orders) =
                 take_sample(&config, &world, &stepper.stats, events, &mut analysis);
             observer.sample(&sample)?;
+            observer.sampled_state(p.sample_index, &world, &orders)?;
             p.samples.push(sample);
             let cycle = (p.sample_index / config.protocol.samples_per_cycle) as usize;
             if cycle as u64 >= first_averaged_cycle {

@@ -142,6 +142,8 @@ pub fn run_in_folder(
     if keep_frames {
         sink.keep_frames(progress.world.step == 0).map_err(io_err)?;
     }
+    sink.keep_trajectory(config.output.trajectory_per_cycle, progress.world.step)
+        .map_err(io_err)?;
     let control = RunControl {
         checkpoint_every,
         stop: Some(stop),
@@ -193,6 +195,44 @@ pub struct FileSink {
     bar: ProgressBar,
     /// `frames.txt`, appended to at every sample of the averaging window (sweeps only).
     frames: Option<fs::File>,
+    /// `trajectory.xyz` and the number of samples between its frames.
+    trajectory: Option<(fs::File, u64)>,
+    samples_per_cycle: u64,
+}
+
+/// The multi-frame extended XYZ file of `output.trajectory_per_cycle`.
+pub const TRAJECTORY: &str = "trajectory.xyz";
+
+/// The frames of a trajectory's text up to and including `step`, whole frames only (a kill
+/// may have cut the last one, a resumed run goes on from an earlier step).
+pub fn trajectory_up_to(text: &str, step: u64) -> String {
+    let mut kept = String::with_capacity(text.len());
+    let mut lines = text.lines();
+    while let Some(count) = lines.next() {
+        let Ok(n) = count.trim().parse::<usize>() else {
+            break;
+        };
+        let Some(comment) = lines.next() else { break };
+        let frame_step = comment
+            .split_whitespace()
+            .find_map(|kv| kv.strip_prefix("step="))
+            .and_then(|v| v.parse::<u64>().ok());
+        let body: Vec<&str> = lines.by_ref().take(n).collect();
+        match frame_step {
+            Some(s) if s <= step && body.len() == n => {
+                kept.push_str(count);
+                kept.push('\n');
+                kept.push_str(comment);
+                kept.push('\n');
+                for line in body {
+                    kept.push_str(line);
+                    kept.push('\n');
+                }
+            }
+            _ => break,
+        }
+    }
+    kept
 }
 
 /// The columns of `timeseries.csv`. States are those of the sampled step; the four event
@@ -237,7 +277,27 @@ impl FileSink {
             steps_per_cycle: config.steps_per_cycle(),
             bar,
             frames: None,
+            trajectory: None,
+            samples_per_cycle: config.protocol.samples_per_cycle,
         }
+    }
+
+    /// Append `per_cycle` frames per cycle to `trajectory.xyz`: a fresh run (`step` 0)
+    /// starts it anew, a continued one keeps the whole frames up to `step`.
+    pub fn keep_trajectory(&mut self, per_cycle: u64, step: u64) -> std::io::Result<()> {
+        if per_cycle == 0 {
+            return Ok(());
+        }
+        let path = self.dir.join(TRAJECTORY);
+        let kept = if step == 0 {
+            String::new()
+        } else {
+            trajectory_up_to(&fs::read_to_string(&path).unwrap_or_default(), step)
+        };
+        write_atomic(&path, kept.as_bytes())?;
+        let file = fs::OpenOptions::new().append(true).open(&path)?;
+        self.trajectory = Some((file, self.samples_per_cycle / per_cycle));
+        Ok(())
     }
 
     /// Keep the averaging window's frames in `frames.txt`: a fresh start empties the file, a
@@ -285,6 +345,20 @@ impl Observer for FileSink {
             self.write_series()?;
         }
         Ok(())
+    }
+
+    fn sampled_state(
+        &mut self,
+        index: u64,
+        world: &World,
+        orders: &[DiskOrder],
+    ) -> std::io::Result<()> {
+        match &mut self.trajectory {
+            Some((file, every)) if (index % self.samples_per_cycle + 1) % *every == 0 => {
+                file.write_all(xyz::write_frame(world, orders).as_bytes())
+            }
+            _ => Ok(()),
+        }
     }
 
     fn frame(&mut self, world: &World) -> std::io::Result<()> {
