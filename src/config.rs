@@ -469,7 +469,7 @@ impl Config {
             let path = resolve_key(key)?;
             let value = parse_value(raw.trim());
             set_path(&mut tree, &path, value)
-                .map_err(|e| ConfigError(format!("--set {item}: {e}")))?;
+                .map_err(|e| ConfigError(format!("--set {item}: `{}` {e}", path.join("."))))?;
             // Read the tree back after each override, so that a type error names its key.
             config = tree.clone().try_into().map_err(|e: toml::de::Error| {
                 ConfigError(format!(
@@ -825,16 +825,41 @@ pub fn resolve_key(key: &str) -> Result<Vec<String>, ConfigError> {
     if known.iter().any(|k| k == dotted) {
         return Ok(dotted.split('.').map(str::to_owned).collect());
     }
-    let mut candidates: Vec<&str> = known.iter().map(String::as_str).collect();
-    candidates.extend(SYMBOLS.iter().map(|s| s.symbol));
-    let nearest = candidates
-        .iter()
-        .min_by_key(|c| strsim::levenshtein(c, key))
-        .copied()
-        .unwrap_or("");
     Err(ConfigError(format!(
-        "--set {key}: unknown key; did you mean `{nearest}`? (`swirl config` lists every key)"
+        "--set {key}: unknown key; did you mean {}? (`swirl config` lists every key; the \
+         paper's symbols are {})",
+        nearest_key(key, &known),
+        SYMBOLS
+            .iter()
+            .map(|s| s.symbol)
+            .collect::<Vec<_>>()
+            .join(", ")
     )))
+}
+
+/// The known key nearest to `key`, by edit distance to the whole dotted path, to its last
+/// part (`amplitud` → `drive.amplitude`) and to the paper's symbols, ignoring case; quoted,
+/// with its symbol where it has one.
+fn nearest_key(key: &str, known: &[String]) -> String {
+    let lower = key.to_ascii_lowercase();
+    let distance = |candidate: &str| {
+        let c = candidate.to_ascii_lowercase();
+        let leaf = c.rsplit('.').next().unwrap_or(&c).to_owned();
+        strsim::levenshtein(&c, &lower).min(strsim::levenshtein(&leaf, &lower))
+    };
+    let best_key = known.iter().min_by_key(|k| distance(k));
+    let best_symbol = SYMBOLS.iter().min_by_key(|s| distance(s.symbol));
+    let symbol_of = |k: &str| SYMBOLS.iter().find(|s| s.key == k).map(|s| s.symbol);
+    match (best_key, best_symbol) {
+        (Some(k), Some(s)) if distance(s.symbol) < distance(k) => {
+            format!("`{}` (`{}`)", s.symbol, s.key)
+        }
+        (Some(k), _) => match symbol_of(k) {
+            Some(sym) => format!("`{k}` (symbol `{sym}`)"),
+            None => format!("`{k}`"),
+        },
+        _ => "a key of `swirl config`".to_owned(),
+    }
 }
 
 /// Every settable dotted path of the configuration (leaves of the default TOML tree, plus
@@ -884,6 +909,24 @@ fn set_path(tree: &mut toml::Value, path: &[String], value: toml::Value) -> Resu
         (None, toml::Value::Integer(i)) if last == "time_step" => toml::Value::Float(i as f64),
         (_, v) => v,
     };
+    if let Some(old) = table.get(last) {
+        if std::mem::discriminant(old) != std::mem::discriminant(&value) {
+            let (wanted, example) = match old {
+                toml::Value::Float(_) | toml::Value::Integer(_) => ("a number", "9.5"),
+                toml::Value::Boolean(_) => ("true or false", "true"),
+                toml::Value::Array(_) => ("a list", "[1, 5, 25]"),
+                toml::Value::String(_) => ("a word in quotes", "\"hertz\""),
+                _ => ("a table", "{ … }"),
+            };
+            let given = match &value {
+                toml::Value::String(text) => format!("`{text}`"),
+                other => format!("`{other}`"),
+            };
+            return Err(format!(
+                "takes {wanted} (e.g. {example}); {given} is not one"
+            ));
+        }
+    }
     table.insert(last.clone(), value);
     Ok(())
 }

@@ -39,31 +39,61 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run one state point and write summary.json, timeseries.csv and snapshots to --out.
+    #[command(
+        after_help = "Examples:\n  swirl run                                    # the default state point, 10 cycles, into ./out\n  swirl run --paper --out a7-p120              # the paper's protocol (100 cycles, last 80 averaged)\n  swirl run --set wet=true --set A=9.5 --set P=55 --trajectory 4\n  swirl run --init out/snapshot-cycle-0010.xyz --cycles 5 --out more\n  swirl run --resume a7-p120                   # after Ctrl-C or a kill"
+    )]
     Run(RunArgs),
     /// Print the effective configuration as TOML that `swirl run --config` reads back.
+    #[command(
+        after_help = "Examples:\n  swirl config                                 # every key with its default\n  swirl config --set wet=true --set A=9.5 > wet.toml && swirl run --config wet.toml"
+    )]
     Config(ConfigArgs),
     /// Print per-disk q6, neighbour count and class of an (extended) XYZ file.
+    #[command(
+        after_help = "Examples:\n  swirl analyze out/snapshot-cycle-0010.xyz    # fractions first, then one CSV row per disk\n  swirl analyze out/snapshot-cycle-0010.xyz --json --set order.cutoff=1.3"
+    )]
     Analyze(AnalyzeArgs),
     /// Run the validation suite and write its report (README.md and SVG figures).
+    #[command(
+        after_help = "Examples:\n  swirl validate                               # every case; writes reports/validation/README.md\n  swirl validate --out /tmp/report"
+    )]
     Validate(ValidateArgs),
     /// One two-disk or disk–wall impact with the engine, next to its reference.
+    #[command(
+        after_help = "Examples:\n  swirl collide --law hertz --speed 1          # head-on pair, next to the closed form\n  swirl collide --law hertz --wall --speed 1 --angle 60 --json"
+    )]
     Collide(CollideArgs),
     /// Time K steps of a standard system: ns per particle-step, steps per second, contacts
     /// per disk and the time split between neighbour search, pair forces, wall and
     /// integration.
+    #[command(
+        after_help = "Examples:\n  swirl bench --scenario pressed-pile --steps 20000\n  swirl bench --sweep 4 --threads 2"
+    )]
     Bench(BenchArgs),
     /// Run a grid of state points (a sweep file, or every combination of --vary values and
     /// --seeds) on all cores, or one --shard of it, or write a Slurm job array (--slurm).
     /// Finished points are kept, so rerunning the same command after a crash or Ctrl-C only
     /// runs what is missing. Writes DIR/points/<point>/, DIR/results.csv and DIR/sweep.json.
+    #[command(
+        after_help = "Examples:\n  swirl sweep validation/paper/dry-damping.toml --fidelity quick --out dry-damping\n  swirl sweep --vary A=5,7,9.5 --vary P=55,80 --seeds 1,2 --cycles 10 --out grid\n  swirl sweep validation/paper/dry-diagram.toml --shard 2/4 --out dry-diagram"
+    )]
     Sweep(SweepArgs),
     /// Join the results of a sweep's shards (from one folder or several) into results.csv.
+    #[command(
+        after_help = "Examples:\n  swirl merge dry-diagram                      # joins results-shard-*.csv into results.csv"
+    )]
     Merge(MergeArgs),
     /// Draw a sweep's figure (curves, diagram or snapshot panels) from its results, without
     /// running anything.
+    #[command(
+        after_help = "Examples:\n  swirl plot dry-damping                       # a sweep's figure, from its results.csv\n  swirl plot out                               # a run's time series (order, energies, contacts)"
+    )]
     Plot(PlotArgs),
     /// Reclassify the kept frames of sweeps with other q6 windows, cutoffs and minimum
     /// neighbour counts, and score each against the paper's reported numbers.
+    #[command(
+        after_help = "Examples:\n  swirl sensitivity reports/paper/quick/dry-diagram --windows 0.03,0.05,0.07"
+    )]
     Sensitivity(SensitivityArgs),
 }
 
@@ -88,7 +118,7 @@ struct SweepArgs {
     #[arg(long, value_delimiter = ',')]
     seeds: Vec<u64>,
     /// Number of drive cycles of every point (overrides the fidelity's).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one_cycle)]
     cycles: Option<u64>,
     /// Output folder (created if needed).
     #[arg(long, short, default_value = "sweep")]
@@ -257,7 +287,7 @@ struct RunArgs {
     #[command(flatten)]
     config: ConfigArgs,
     /// Number of drive cycles (the same as --set cycles=N).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one_cycle)]
     cycles: Option<u64>,
     /// Start from the disks of an (extended) XYZ file instead of a random placement:
     /// positions, and velocities and spins where the file has them. N is taken from the file.
@@ -296,7 +326,34 @@ struct AnalyzeArgs {
     set: Vec<String>,
 }
 
+/// `--cycles N`: a whole number of drive cycles, at least one.
+pub fn at_least_one_cycle(text: &str) -> Result<u64, String> {
+    match text.parse::<u64>() {
+        Ok(0) => Err("a run needs at least one drive cycle".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("`{text}` is not a whole number of cycles")),
+    }
+}
+
+/// `--set A 9.5` (two arguments) would reach clap as a stray `9.5`; say what was meant.
+fn set_without_equals(args: &[String]) -> Option<String> {
+    args.windows(2).find_map(|w| {
+        (w[0] == "--set" && !w[1].contains('=')).then(|| {
+            format!(
+                "--set takes KEY=VALUE as one argument, e.g. `--set A=9.5` or \
+                 `--set drive.period=55`; got `--set {}`",
+                w[1]
+            )
+        })
+    })
+}
+
 fn main() -> ExitCode {
+    let argv: Vec<String> = std::env::args().collect();
+    if let Some(message) = set_without_equals(&argv) {
+        eprintln!("swirl: error: {message}");
+        return ExitCode::from(2);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run(args),
@@ -468,27 +525,60 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     let snapshot = read_snapshot(&args.file)?;
     let orders = OrderAnalysis::default().analyze(&snapshot.positions, &config.order);
+    let f = swirl::analysis::order::fractions(&orders);
+    let n = orders.len();
+    let count =
+        |c: swirl::analysis::order::OrderClass| orders.iter().filter(|o| o.class == c).count();
+    use swirl::analysis::order::OrderClass::{Disordered, Hexagonal, Square};
+    let rule = format!(
+        "hexagonal |q6 − {}| ≤ {}, square |q6 − {}| ≤ {}, neighbours within {} σ, at least {}",
+        config.order.hexagonal_q6,
+        config.order.window,
+        config.order.square_q6,
+        config.order.window,
+        config.order.cutoff,
+        config.order.min_neighbors
+    );
+    // q6 is undefined for a disk without neighbours: null in JSON, empty in CSV.
+    let q6 = |o: &swirl::analysis::order::DiskOrder| (o.neighbors > 0).then_some(o.q6);
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
     let result = if args.json {
         let rows: Vec<serde_json::Value> = orders
             .iter()
             .enumerate()
-            .map(|(i, o)| serde_json::json!({"id": i + 1, "q6": o.q6, "neighbors": o.neighbors, "class": o.class.name()}))
+            .map(|(i, o)| serde_json::json!({"id": i + 1, "q6": q6(o), "neighbors": o.neighbors, "class": o.class.name()}))
             .collect();
+        let doc = serde_json::json!({
+            "disks": n,
+            "f_hex": f.hexagonal,
+            "f_sq": f.square,
+            "f_disordered": count(Disordered) as f64 / n as f64,
+            "rule": rule,
+            "per_disk": rows,
+        });
         writeln!(
             out,
             "{}",
-            serde_json::to_string_pretty(&rows).expect("rows serialise")
+            serde_json::to_string_pretty(&doc).expect("rows serialise")
         )
     } else {
-        writeln!(out, "id,q6,neighbors,class").and_then(|_| {
+        writeln!(
+            out,
+            "# {n} disks: f_hex = {:.4} ({} hexagonal), f_sq = {:.4} ({} square), {} disordered\n# {rule}\nid,q6,neighbors,class",
+            f.hexagonal,
+            count(Hexagonal),
+            f.square,
+            count(Square),
+            count(Disordered)
+        )
+        .and_then(|_| {
             orders.iter().enumerate().try_for_each(|(i, o)| {
                 writeln!(
                     out,
-                    "{},{:.8},{},{}",
+                    "{},{},{},{}",
                     i + 1,
-                    o.q6,
+                    q6(o).map_or(String::new(), |q| format!("{q:.8}")),
                     o.neighbors,
                     o.class.name()
                 )

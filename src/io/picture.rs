@@ -1,22 +1,69 @@
 //! PNG pictures of a frame in the paper's colours: hexagonal green, square red, disordered
-//! black, the container's outline drawn.
+//! black, the container's outline drawn, capillary bridges as blue lines between the centres
+//! they join. A picture can carry a caption (state point, t/P, fractions) above and a legend
+//! below, drawn with an 8×8 bitmap font so that no font files are needed.
 
 use crate::analysis::order::{DiskOrder, OrderClass};
 use crate::engine::state::World;
-use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
+use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
-/// Render the frame as PNG bytes, `size` pixels square, centred on the container.
-pub fn render_png(world: &World, orders: &[DiskOrder], size: u32) -> Result<Vec<u8>, String> {
+/// What a picture says about itself: caption lines above the container, and whether the
+/// legend of the classes (and of the bridges, when there are any) goes below it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Caption {
+    pub lines: Vec<String>,
+    pub legend: bool,
+}
+
+impl Caption {
+    /// No caption and no legend: the bare frame (for panels whose figure labels them).
+    pub fn none() -> Caption {
+        Caption::default()
+    }
+}
+
+const HEXAGONAL: (u8, u8, u8) = (0, 160, 60);
+const SQUARE: (u8, u8, u8) = (210, 30, 30);
+const DISORDERED: (u8, u8, u8) = (20, 20, 20);
+const BRIDGE: (u8, u8, u8) = (40, 110, 230);
+
+fn class_colour(class: OrderClass) -> (u8, u8, u8) {
+    match class {
+        OrderClass::Hexagonal => HEXAGONAL,
+        OrderClass::Square => SQUARE,
+        OrderClass::Disordered => DISORDERED,
+    }
+}
+
+/// Render the frame as PNG bytes, `size` pixels square, the container centred in the space
+/// the caption and legend leave.
+pub fn render_png(
+    world: &World,
+    orders: &[DiskOrder],
+    size: u32,
+    caption: &Caption,
+) -> Result<Vec<u8>, String> {
     let mut pixmap = Pixmap::new(size, size).ok_or("cannot allocate the picture")?;
     pixmap.fill(Color::WHITE);
+    // Text at 8 pixels per glyph, scaled with the picture (2× at the default 800 pixels).
+    let text_scale = (size / 400).max(1);
+    let line_height = (10 * text_scale) as f32;
+    let top =
+        caption.lines.len() as f32 * line_height + if caption.lines.is_empty() { 0.0 } else { 4.0 };
+    let bottom = if caption.legend {
+        line_height + 6.0
+    } else {
+        0.0
+    };
+    let area = size as f32 - top - bottom;
+    let (cx, cy) = (size as f32 / 2.0, top + area / 2.0);
     let radius = world.container.radius;
     let centre = world.container.centre(world.time());
-    let half = size as f32 / 2.0;
-    let scale = (half * 0.96) / radius as f32;
+    let scale = (area / 2.0 * 0.96) / radius as f32;
     let to_pixel = |x: f64, y: f64| -> (f32, f32) {
         (
-            half + (x - centre.x) as f32 * scale,
-            half - (y - centre.y) as f32 * scale,
+            cx + (x - centre.x) as f32 * scale,
+            cy - (y - centre.y) as f32 * scale,
         )
     };
 
@@ -26,11 +73,7 @@ pub fn render_png(world: &World, orders: &[DiskOrder], size: u32) -> Result<Vec<
     };
     let d = &world.disks;
     for (i, order) in orders.iter().enumerate().take(d.len()) {
-        let (r, g, b) = match order.class {
-            OrderClass::Hexagonal => (0, 160, 60),
-            OrderClass::Square => (210, 30, 30),
-            OrderClass::Disordered => (20, 20, 20),
-        };
+        let (r, g, b) = class_colour(order.class);
         paint.set_color_rgba8(r, g, b, 255);
         let (px, py) = to_pixel(d.position[i].x, d.position[i].y);
         let disk_radius = 0.5 * d.diameter[i] as f32 * scale * 0.95;
@@ -44,15 +87,146 @@ pub fn render_png(world: &World, orders: &[DiskOrder], size: u32) -> Result<Vec<
             );
         }
     }
-    paint.set_color_rgba8(90, 90, 90, 255);
-    let stroke = Stroke {
-        width: (size as f32 / 400.0).max(1.0),
+    let line_width = (size as f32 / 400.0).max(1.0);
+    let mut bridges = 0;
+    paint.set_color_rgba8(BRIDGE.0, BRIDGE.1, BRIDGE.2, 255);
+    let bridge_stroke = Stroke {
+        width: 1.5 * line_width,
         ..Stroke::default()
     };
-    if let Some(path) = PathBuilder::from_circle(half, half, radius as f32 * scale) {
+    for e in world.pairs.active().filter(|e| e.history.bridge) {
+        let (a, b) = (e.lo as usize, e.hi as usize);
+        if a >= d.len() || b >= d.len() {
+            continue;
+        }
+        let (ax, ay) = to_pixel(d.position[a].x, d.position[a].y);
+        let (bx, by) = to_pixel(d.position[b].x, d.position[b].y);
+        let mut pb = PathBuilder::new();
+        pb.move_to(ax, ay);
+        pb.line_to(bx, by);
+        if let Some(path) = pb.finish() {
+            pixmap.stroke_path(&path, &paint, &bridge_stroke, Transform::identity(), None);
+            bridges += 1;
+        }
+    }
+    paint.set_color_rgba8(90, 90, 90, 255);
+    let stroke = Stroke {
+        width: line_width,
+        ..Stroke::default()
+    };
+    if let Some(path) = PathBuilder::from_circle(cx, cy, radius as f32 * scale) {
         pixmap.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
+    }
+
+    for (k, line) in caption.lines.iter().enumerate() {
+        let y = 2.0 + k as f32 * line_height;
+        draw_text(&mut pixmap, 6.0, y, line, text_scale, (0, 0, 0));
+    }
+    if caption.legend {
+        let y = size as f32 - line_height - 2.0;
+        let glyph = 8.0 * text_scale as f32;
+        let mut x = 6.0;
+        let mut entries = vec![
+            ("hexagonal", HEXAGONAL),
+            ("square", SQUARE),
+            ("disordered", DISORDERED),
+        ];
+        if bridges > 0 {
+            entries.push(("bridge", BRIDGE));
+        }
+        for (label, (r, g, b)) in entries {
+            paint.set_color_rgba8(r, g, b, 255);
+            if label == "bridge" {
+                if let Some(rect) =
+                    Rect::from_xywh(x, y + glyph / 2.0 - line_width, glyph, 2.0 * line_width)
+                {
+                    pixmap.fill_rect(rect, &paint, Transform::identity(), None);
+                }
+            } else if let Some(path) =
+                PathBuilder::from_circle(x + glyph / 2.0, y + glyph / 2.0, glyph / 2.0)
+            {
+                pixmap.fill_path(
+                    &path,
+                    &paint,
+                    FillRule::Winding,
+                    Transform::identity(),
+                    None,
+                );
+            }
+            x += glyph * 1.5;
+            x = draw_text(&mut pixmap, x, y, label, text_scale, (0, 0, 0)) + glyph * 1.5;
+        }
     }
     pixmap
         .encode_png()
         .map_err(|e| format!("cannot encode PNG: {e}"))
+}
+
+/// The 8×8 glyph of a character (ASCII and the Greek letters); `?` for anything else.
+fn glyph(c: char) -> [u8; 8] {
+    let code = c as u32;
+    if code < 128 {
+        font8x8::legacy::BASIC_LEGACY[code as usize]
+    } else if (0x390..0x390 + font8x8::legacy::GREEK_LEGACY.len() as u32).contains(&code) {
+        font8x8::legacy::GREEK_LEGACY[(code - 0x390) as usize]
+    } else {
+        font8x8::legacy::BASIC_LEGACY[b'?' as usize]
+    }
+}
+
+/// Draw `text` with its top-left corner at (x, y), each font pixel `scale` pixels square;
+/// returns the x just after the text.
+fn draw_text(
+    pixmap: &mut Pixmap,
+    x: f32,
+    y: f32,
+    text: &str,
+    scale: u32,
+    rgb: (u8, u8, u8),
+) -> f32 {
+    let mut paint = Paint::default();
+    paint.set_color_rgba8(rgb.0, rgb.1, rgb.2, 255);
+    let s = scale as f32;
+    let mut left = x;
+    for c in text.chars() {
+        // Bit k of row r is the pixel in column k (the least significant bit is leftmost).
+        for (row, bits) in glyph(c).iter().enumerate() {
+            for col in 0..8 {
+                if bits & (1 << col) != 0 {
+                    if let Some(rect) =
+                        Rect::from_xywh(left + col as f32 * s, y + row as f32 * s, s, s)
+                    {
+                        pixmap.fill_rect(rect, &paint, Transform::identity(), None);
+                    }
+                }
+            }
+        }
+        left += 8.0 * s;
+    }
+    left
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn glyphs_come_from_the_font_and_unknown_characters_read_as_a_question_mark() {
+        assert_eq!(glyph('A'), [0x0C, 0x1E, 0x33, 0x33, 0x3F, 0x33, 0x33, 0x00]);
+        assert_eq!(glyph(' '), [0; 8]);
+        assert_ne!(glyph('γ'), glyph('?'));
+        assert_eq!(glyph('€'), glyph('?'));
+    }
+
+    #[test]
+    fn text_is_drawn_in_its_colour_and_advances_by_eight_pixels_a_character() {
+        let mut p = Pixmap::new(40, 10).unwrap();
+        p.fill(Color::WHITE);
+        let end = draw_text(&mut p, 0.0, 0.0, "AB", 1, (255, 0, 0));
+        assert_eq!(end, 16.0);
+        // 'A' row 0 is 0x0C: columns 2 and 3 are set, column 0 is not.
+        let px = |x: u32, y: u32| p.pixel(x, y).unwrap();
+        assert_eq!((px(2, 0).red(), px(2, 0).green()), (255, 0));
+        assert_eq!(px(0, 0).green(), 255);
+    }
 }

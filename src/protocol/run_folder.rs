@@ -198,6 +198,21 @@ pub struct FileSink {
     /// `trajectory.xyz` and the number of samples between its frames.
     trajectory: Option<(fs::File, u64)>,
     samples_per_cycle: u64,
+    /// The state point in the paper's symbols, for the pictures' captions.
+    label: String,
+}
+
+/// The state point of `config` in the paper's symbols: `dry, N = 250, A = 7, P = 120, γ_b = 0.1, seed 1`.
+pub fn state_point_label(config: &Config) -> String {
+    format!(
+        "{}, N = {}, A = {}, P = {}, γ_b = {}, seed {}",
+        if config.capillary.wet { "wet" } else { "dry" },
+        config.system.disks,
+        config.drive.amplitude,
+        config.drive.period,
+        config.bottom.damping,
+        config.seed
+    )
 }
 
 /// The multi-frame extended XYZ file of `output.trajectory_per_cycle`.
@@ -279,6 +294,7 @@ impl FileSink {
             frames: None,
             trajectory: None,
             samples_per_cycle: config.protocol.samples_per_cycle,
+            label: state_point_label(config),
         }
     }
 
@@ -374,8 +390,19 @@ impl Observer for FileSink {
             &stem.with_extension("xyz"),
             xyz::write_frame(world, orders).as_bytes(),
         )?;
-        let png =
-            picture::render_png(world, orders, self.image_size).map_err(std::io::Error::other)?;
+        let f = crate::analysis::order::fractions(orders);
+        let caption = picture::Caption {
+            lines: vec![
+                self.label.clone(),
+                format!(
+                    "t/P = {cycle}   f_hex = {:.3}   f_sq = {:.3}",
+                    f.hexagonal, f.square
+                ),
+            ],
+            legend: true,
+        };
+        let png = picture::render_png(world, orders, self.image_size, &caption)
+            .map_err(std::io::Error::other)?;
         write_atomic(&stem.with_extension("png"), &png)
     }
 

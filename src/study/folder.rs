@@ -181,6 +181,25 @@ pub fn point_label(name: &str) -> String {
 /// files written.
 pub fn plot_folder(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> {
     use crate::study::PlotKind;
+    if dir.join("timeseries.csv").is_file() && !dir.join("sweep.toml").exists() {
+        return plot_run(dir, out);
+    }
+    if !dir.join("sweep.toml").exists() {
+        return Err(if dir.join("sweep.json").exists() {
+            format!(
+                "{}: this sweep was made with --vary, so it has no sweep file and no figure \
+                 recipe; its numbers are in {}, and a sweep file (validation/paper/*.toml) \
+                 with a [plot] section makes a sweep that `swirl plot` can draw",
+                dir.display(),
+                dir.join("results.csv").display()
+            )
+        } else {
+            format!(
+                "{}: neither a sweep folder (sweep.toml) nor a run folder (timeseries.csv)",
+                dir.display()
+            )
+        });
+    }
     let file = read_sweep_file(dir)?;
     let spec = file.plot.clone().ok_or_else(|| {
         format!(
@@ -252,7 +271,12 @@ fn snapshot_panel(
             );
             let mut world = config.world(disks);
             world.step = cycle * config.steps_per_cycle();
-            let png = crate::io::picture::render_png(&world, &orders, 460)?;
+            let png = crate::io::picture::render_png(
+                &world,
+                &orders,
+                460,
+                &crate::io::picture::Caption::none(),
+            )?;
             line.push(Some((
                 png,
                 format!("f_hex = {:.2}, f_sq = {:.2}", f.hexagonal, f.square),
@@ -314,4 +338,82 @@ pub fn measure_folders(
         }
     }
     Ok((points, skipped))
+}
+
+/// The time series of one run folder (`swirl run --out DIR`): order, energies and contacts
+/// against t/P, three SVG figures.
+pub fn plot_run(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> {
+    let path = dir.join("timeseries.csv");
+    let text = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let mut rows = Vec::new();
+    for (k, line) in lines.enumerate() {
+        let row: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
+        match row {
+            Ok(r) if r.len() == header.len() => rows.push(r),
+            _ => {
+                return Err(format!(
+                    "{}:{}: not a row of numbers",
+                    path.display(),
+                    k + 2
+                ))
+            }
+        }
+    }
+    if rows.is_empty() {
+        return Err(format!("{}: no samples yet", path.display()));
+    }
+    let subtitle = fs::read_to_string(dir.join("config.toml"))
+        .ok()
+        .and_then(|t| Config::from_toml(&t, "config.toml").ok())
+        .map_or_else(String::new, |c| {
+            crate::protocol::run_folder::state_point_label(&c)
+        });
+    let name = dir.display().to_string();
+    let figures = [
+        (
+            "timeseries-order.svg",
+            vec![("f_hex", "f_hex"), ("f_sq", "f_sq")],
+            "fraction of disks",
+            "order",
+        ),
+        (
+            "timeseries-energy.svg",
+            vec![
+                ("kinetic_energy", "translational"),
+                ("rotational_energy", "rotational"),
+            ],
+            "kinetic energy",
+            "kinetic energy",
+        ),
+        (
+            "timeseries-contacts.svg",
+            vec![
+                ("contacts", "contacts"),
+                ("wall_contacts", "wall contacts"),
+                ("bridges", "bridges"),
+                ("sliding", "sliding"),
+            ],
+            "number",
+            "contacts and bridges",
+        ),
+    ];
+    let out = out.map_or_else(|| dir.to_path_buf(), Path::to_path_buf);
+    fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut written = Vec::new();
+    for (file, quantities, y_label, what) in figures {
+        let svg = crate::study::plot::timeseries_svg(
+            &header,
+            &rows,
+            &quantities,
+            y_label,
+            &format!("Run {name}: {what} against t/P"),
+            &subtitle,
+        );
+        let path = out.join(file);
+        write_atomic(&path, svg.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
 }

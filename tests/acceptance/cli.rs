@@ -66,10 +66,20 @@ fn run_writes_summary_series_snapshots_and_config() {
         out.join("snapshot-cycle-0002.xyz").to_str().unwrap(),
     ]);
     assert!(analyzed.status.success());
-    assert_eq!(
-        String::from_utf8_lossy(&analyzed.stdout).lines().count(),
-        251
-    );
+    let table = String::from_utf8_lossy(&analyzed.stdout);
+    // The fractions first (two comment lines), then the header and one row per disk.
+    assert_eq!(table.lines().count(), 253);
+    assert!(table.starts_with("# 250 disks: f_hex = "), "{table}");
+    let json = swirl(&[
+        "analyze",
+        "--json",
+        out.join("snapshot-cycle-0002.xyz").to_str().unwrap(),
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let rows = doc["per_disk"].as_array().unwrap();
+    assert_eq!(rows.len(), 250);
+    let hex = rows.iter().filter(|r| r["class"] == "hexagonal").count();
+    assert_eq!(doc["f_hex"].as_f64().unwrap(), hex as f64 / 250.0);
     let _ = std::fs::remove_dir_all(out);
     let _ = std::fs::remove_dir_all(again);
 }
@@ -97,6 +107,124 @@ fn bad_input_is_a_clear_error_not_a_panic() {
             "{args:?}: {err}"
         );
     }
+}
+
+#[test]
+fn each_message_a_newcomer_met_says_what_is_wrong_and_how_to_say_it() {
+    for (args, code, expect) in [
+        // A misspelt leaf finds its dotted key and symbol, not the nearest short key.
+        (
+            vec!["run", "--set", "amplitud=7"],
+            1,
+            "did you mean `drive.amplitude` (symbol `A`)",
+        ),
+        (
+            vec!["run", "--set", "gama_b=0.2"],
+            1,
+            "did you mean `gamma_b` (`bottom.damping`)",
+        ),
+        // A word for a number names the key and what it takes.
+        (
+            vec!["run", "--set", "A=abc"],
+            1,
+            "`drive.amplitude` takes a number (e.g. 9.5); `abc` is not one",
+        ),
+        (
+            vec!["run", "--set", "wet=maybe"],
+            1,
+            "`capillary.wet` takes true or false",
+        ),
+        // --cycles 0 blames --cycles.
+        (
+            vec!["run", "--cycles", "0"],
+            2,
+            "'--cycles <CYCLES>': a run needs at least one drive cycle",
+        ),
+        (
+            vec!["sweep", "--vary", "A=1", "--cycles", "0"],
+            2,
+            "a run needs at least one drive cycle",
+        ),
+        // Two arguments for --set.
+        (
+            vec!["run", "--set", "A", "9.5"],
+            2,
+            "--set takes KEY=VALUE as one argument, e.g. `--set A=9.5`",
+        ),
+        // Overlapping classification windows.
+        (
+            vec!["run", "--set", "order.window=2"],
+            1,
+            "order.window: is 2, so the hexagonal window around 0.7408 and the square window",
+        ),
+        // swirl plot on a folder that is not a sweep made from a file.
+        (
+            vec!["plot", "/no/such/folder"],
+            1,
+            "neither a sweep folder (sweep.toml) nor a run folder (timeseries.csv)",
+        ),
+    ] {
+        let o = swirl(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(code), "{args:?}: {err}");
+        assert!(
+            err.contains(expect) && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
+fn plot_draws_a_run_folder_and_explains_a_vary_sweep() {
+    let dir = std::env::temp_dir().join(format!("swirl-plot-run-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let run = dir.join("run");
+    let o = swirl(&[
+        "run",
+        "--set",
+        "N=40",
+        "--set",
+        "P=20",
+        "--cycles",
+        "2",
+        "--quiet",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = swirl(&["plot", run.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in [
+        "timeseries-order.svg",
+        "timeseries-energy.svg",
+        "timeseries-contacts.svg",
+    ] {
+        let svg = std::fs::read_to_string(run.join(name)).unwrap();
+        assert!(
+            svg.contains("<polyline") && svg.contains("N = 40, A = 7, P = 20"),
+            "{name}"
+        );
+    }
+    let sweep = dir.join("vary");
+    let o = swirl(&[
+        "sweep",
+        "--vary",
+        "P=20",
+        "--set",
+        "N=40",
+        "--cycles",
+        "1",
+        "--out",
+        sweep.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = swirl(&["plot", sweep.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("made with --vary"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
