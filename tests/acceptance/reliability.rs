@@ -108,7 +108,7 @@ fn bad_set_overrides_get_the_same_checks() {
         ("P=fast", "drive.period"),
         ("numerics.time_step=0.01", "above t_c/10"),
         ("particle.friction=-1", "particle.friction"),
-        ("novalue", "expected key=value"),
+        ("novalue", "--set takes KEY=VALUE as one argument"),
     ] {
         let o = swirl(&["config", "--set", item]);
         let err = stderr(&o);
