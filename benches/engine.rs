@@ -30,7 +30,7 @@ fn engine(c: &mut Criterion) {
         let disks = world.disks.len() as u64;
         let candidates = world.pairs.entries.len() as u64;
         let mut group = c.benchmark_group(scenario.name());
-        group.measurement_time(Duration::from_secs(3));
+        group.measurement_time(Duration::from_secs(5));
         group.warm_up_time(Duration::from_secs(1));
 
         // Pairs per second: every candidate of the Verlet list is examined.
@@ -65,5 +65,15 @@ fn engine(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, engine);
+// Noise on the 2-core development machine: two back-to-back runs of unchanged code differed
+// by up to 6.2 % in criterion's median estimate, and 9 of 16 benchmarks read as "changed" at
+// criterion's defaults (1 % noise threshold, p < 0.05); a run minutes later moved two of the
+// pressed-pile benchmarks by 20-70 %. A change counts here only beyond 10 %
+// and at p < 0.01 (reports/performance.md, "Criterion"); smaller regressions are the job
+// of the instruction counts (scripts/instruction-counts.sh), which do not wander.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().noise_threshold(0.10).significance_level(0.01);
+    targets = engine
+}
 criterion_main!(benches);
