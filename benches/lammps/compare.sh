@@ -7,12 +7,12 @@
 # a LAMMPS data file (`swirl bench --lammps-data`), then the two engines run the same number
 # of steps from it, alternately, REPEATS times each; the table shows the fastest run of each
 # (the least disturbed by other work on the machine) and their ratio. Needs `lmp` (Debian
-# package lammps; scripts/install-bench-tools.sh installs it).
+# package lammps; scripts/install-bench-tools.sh lammps installs it).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 steps=${1:-50000}
 repeats=${2:-3}
-command -v lmp >/dev/null || { echo "lmp not found: run scripts/install-bench-tools.sh" >&2; exit 1; }
+command -v lmp >/dev/null || { echo "lmp not found: run scripts/install-bench-tools.sh lammps" >&2; exit 1; }
 cargo build --release --quiet
 swirl=target/release/swirl
 work=$(mktemp -d)
