@@ -174,7 +174,7 @@ pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
                 } else if let (Some(p), Some(m)) = (l.momenta, l.masses) {
                     // As ASE writes them: velocity = momentum / mass.
                     let mass = number(m)?;
-                    if !(mass > 0.0) {
+                    if mass <= 0.0 {
                         return Err(err(line_no, format!("masses: {mass} is not positive")));
                     }
                     velocities.push(Vec2::new(number(p)? / mass, number(p + 1)? / mass));

@@ -370,7 +370,7 @@ impl Observer for FileSink {
         orders: &[DiskOrder],
     ) -> std::io::Result<()> {
         match &mut self.trajectory {
-            Some((file, every)) if (index % self.samples_per_cycle + 1) % *every == 0 => {
+            Some((file, every)) if (index % self.samples_per_cycle + 1).is_multiple_of(*every) => {
                 file.write_all(xyz::write_frame(world, orders).as_bytes())
             }
             _ => Ok(()),

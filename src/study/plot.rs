@@ -717,6 +717,62 @@ pub fn figures(
     Ok(files)
 }
 
+/// One panel of a run's time series: the quantities of `timeseries.csv` (by column name)
+/// drawn against t/P, each as a line, on a shared linear axis from 0.
+pub fn timeseries_svg(
+    header: &[&str],
+    rows: &[Vec<f64>],
+    quantities: &[(&str, &str)],
+    y_label: &str,
+    title: &str,
+    subtitle: &str,
+) -> String {
+    let column = |name: &str| header.iter().position(|h| *h == name);
+    let cycle = column("cycle");
+    let xs = Scale::of(rows.iter().filter_map(|r| cycle.map(|c| r[c])));
+    let top = quantities
+        .iter()
+        .filter_map(|(q, _)| column(q))
+        .flat_map(|c| rows.iter().map(move |r| r[c]))
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max);
+    let ys = Scale {
+        lo: 0.0,
+        hi: if top > 0.0 { top * 1.08 } else { 1.0 },
+    };
+    let mut out = String::new();
+    let (plot_w, plot_h) = frame(&mut out, title, subtitle, Some(&xs), &ys, "t/P", y_label);
+    let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
+    let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
+    for (k, (q, label)) in quantities.iter().enumerate() {
+        let (Some(c), Some(x)) = (column(q), cycle) else {
+            continue;
+        };
+        let colour = svg::colour(k);
+        let line: Vec<String> = rows
+            .iter()
+            .map(|r| format!("{:.1},{:.1}", px(r[x]), py(r[c])))
+            .collect();
+        let _ = writeln!(
+            out,
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.2"/>"#,
+            line.join(" ")
+        );
+        let ly = TOP + 12.0 + 18.0 * k as f64;
+        let lx = WIDTH - RIGHT + 12.0;
+        let _ = writeln!(
+            out,
+            r#"<line x1="{lx}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}</text>"#,
+            lx + 20.0,
+            lx + 26.0,
+            ly + 4.0,
+            escape(label)
+        );
+    }
+    svg::close(&mut out);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -779,60 +835,4 @@ mod tests {
         assert_eq!(colour_of(1.0), "#440154");
         assert_eq!(colour_of(f64::NAN), "#fde725");
     }
-}
-
-/// One panel of a run's time series: the quantities of `timeseries.csv` (by column name)
-/// drawn against t/P, each as a line, on a shared linear axis from 0.
-pub fn timeseries_svg(
-    header: &[&str],
-    rows: &[Vec<f64>],
-    quantities: &[(&str, &str)],
-    y_label: &str,
-    title: &str,
-    subtitle: &str,
-) -> String {
-    let column = |name: &str| header.iter().position(|h| *h == name);
-    let cycle = column("cycle");
-    let xs = Scale::of(rows.iter().filter_map(|r| cycle.map(|c| r[c])));
-    let top = quantities
-        .iter()
-        .filter_map(|(q, _)| column(q))
-        .flat_map(|c| rows.iter().map(move |r| r[c]))
-        .filter(|v| v.is_finite())
-        .fold(0.0f64, f64::max);
-    let ys = Scale {
-        lo: 0.0,
-        hi: if top > 0.0 { top * 1.08 } else { 1.0 },
-    };
-    let mut out = String::new();
-    let (plot_w, plot_h) = frame(&mut out, title, subtitle, Some(&xs), &ys, "t/P", y_label);
-    let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
-    let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
-    for (k, (q, label)) in quantities.iter().enumerate() {
-        let (Some(c), Some(x)) = (column(q), cycle) else {
-            continue;
-        };
-        let colour = svg::colour(k);
-        let line: Vec<String> = rows
-            .iter()
-            .map(|r| format!("{:.1},{:.1}", px(r[x]), py(r[c])))
-            .collect();
-        let _ = writeln!(
-            out,
-            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.2"/>"#,
-            line.join(" ")
-        );
-        let ly = TOP + 12.0 + 18.0 * k as f64;
-        let lx = WIDTH - RIGHT + 12.0;
-        let _ = writeln!(
-            out,
-            r#"<line x1="{lx}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}</text>"#,
-            lx + 20.0,
-            lx + 26.0,
-            ly + 4.0,
-            escape(label)
-        );
-    }
-    svg::close(&mut out);
-    out
 }

@@ -49,7 +49,7 @@ pub struct PowerLaw {
 /// The least-squares power law through `(x, y)`; `None` where [`line`] would be, or where a
 /// value is not positive.
 pub fn power_law(xs: &[f64], ys: &[f64]) -> Option<PowerLaw> {
-    if xs.iter().chain(ys).any(|&v| !(v > 0.0)) {
+    if xs.iter().chain(ys).any(|&v| v.is_nan() || v <= 0.0) {
         return None;
     }
     let lx: Vec<f64> = xs.iter().map(|x| x.ln()).collect();
