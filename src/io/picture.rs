@@ -162,6 +162,143 @@ pub fn render_png(
         .map_err(|e| format!("cannot encode PNG: {e}"))
 }
 
+/// A line chart as PNG bytes (800 × 500): `series` of (label, points) against a shared
+/// linear x axis and a y axis from 0, in the palette of the SVG figures, with a title, a
+/// subtitle, axis labels and a legend, for readers who would rather open a picture.
+pub fn line_chart_png(
+    title: &str,
+    subtitle: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[(&str, Vec<(f64, f64)>)],
+) -> Result<Vec<u8>, String> {
+    let (w, h) = (800u32, 500u32);
+    let mut pixmap = Pixmap::new(w, h).ok_or("cannot allocate the chart")?;
+    pixmap.fill(Color::WHITE);
+    let (left, right, top, bottom) = (70.0f32, 170.0f32, 50.0f32, 50.0f32);
+    let points = || {
+        series
+            .iter()
+            .flat_map(|(_, p)| p.iter())
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+    };
+    let (x_lo, x_hi) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, _)| {
+        (a.min(*x), b.max(*x))
+    });
+    let y_hi = points().fold(0.0f64, |a, (_, y)| a.max(*y));
+    let (x_lo, x_hi) = if x_lo < x_hi {
+        (x_lo, x_hi)
+    } else {
+        (0.0, 1.0)
+    };
+    // A round tick step, the axis ending on a tick.
+    let raw = if y_hi > 0.0 { y_hi * 1.05 / 5.0 } else { 0.2 };
+    let step = crate::io::svg::nice_step(raw, &[1.0, 2.0, 5.0]);
+    let y_ticks = ((5.0 * raw / step).ceil() as usize).max(1);
+    let y_hi = step * y_ticks as f64;
+    let (pw, ph) = (w as f32 - left - right, h as f32 - top - bottom);
+    let px = |x: f64| left + ((x - x_lo) / (x_hi - x_lo)) as f32 * pw;
+    let py = |y: f64| top + (1.0 - (y / y_hi) as f32) * ph;
+    let mut paint = Paint {
+        anti_alias: true,
+        ..Paint::default()
+    };
+    let thin = Stroke {
+        width: 1.0,
+        ..Stroke::default()
+    };
+    // Frame, ticks and their labels (five intervals per axis).
+    paint.set_color_rgba8(200, 200, 200, 255);
+    for k in 0..=y_ticks.max(5) {
+        let x = x_lo + (k.min(5) as f64 / 5.0) * (x_hi - x_lo);
+        let y = k.min(y_ticks) as f64 * step;
+        for (a, b, c, d) in [
+            (px(x), top, px(x), top + ph),
+            (left, py(y), left + pw, py(y)),
+        ] {
+            let mut pb = PathBuilder::new();
+            pb.move_to(a, b);
+            pb.line_to(c, d);
+            if let Some(path) = pb.finish() {
+                pixmap.stroke_path(&path, &paint, &thin, Transform::identity(), None);
+            }
+        }
+        let xl = format!("{x:.4}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_owned();
+        let yl = format!("{y:.4}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_owned();
+        draw_text(
+            &mut pixmap,
+            px(x) - 4.0 * xl.len() as f32,
+            top + ph + 6.0,
+            &xl,
+            1,
+            (60, 60, 60),
+        );
+        draw_text(
+            &mut pixmap,
+            left - 6.0 - 8.0 * yl.len() as f32,
+            py(y) - 4.0,
+            &yl,
+            1,
+            (60, 60, 60),
+        );
+    }
+    draw_text(&mut pixmap, 8.0, 6.0, title, 1, (0, 0, 0));
+    draw_text(&mut pixmap, 8.0, 20.0, subtitle, 1, (85, 85, 85));
+    draw_text(
+        &mut pixmap,
+        left + pw / 2.0 - 4.0 * x_label.len() as f32,
+        h as f32 - 22.0,
+        x_label,
+        1,
+        (0, 0, 0),
+    );
+    draw_text(&mut pixmap, 8.0, 34.0, y_label, 1, (0, 0, 0));
+    let line = Stroke {
+        width: 1.5,
+        ..Stroke::default()
+    };
+    for (k, (label, pts)) in series.iter().enumerate() {
+        let (r, g, b) = palette(k);
+        paint.set_color_rgba8(r, g, b, 255);
+        let mut pb = PathBuilder::new();
+        for (i, (x, y)) in pts
+            .iter()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .enumerate()
+        {
+            if i == 0 {
+                pb.move_to(px(*x), py(*y));
+            } else {
+                pb.line_to(px(*x), py(*y));
+            }
+        }
+        if let Some(path) = pb.finish() {
+            pixmap.stroke_path(&path, &paint, &line, Transform::identity(), None);
+        }
+        let ly = top + 8.0 + 18.0 * k as f32;
+        if let Some(rect) = Rect::from_xywh(left + pw + 12.0, ly + 3.0, 18.0, 2.0) {
+            pixmap.fill_rect(rect, &paint, Transform::identity(), None);
+        }
+        draw_text(&mut pixmap, left + pw + 36.0, ly, label, 1, (0, 0, 0));
+    }
+    pixmap
+        .encode_png()
+        .map_err(|e| format!("cannot encode PNG: {e}"))
+}
+
+/// The colour of series `k`, the same as `io::svg::colour(k)`.
+fn palette(k: usize) -> (u8, u8, u8) {
+    let hex = crate::io::svg::colour(k).trim_start_matches('#');
+    let byte = |i: usize| u8::from_str_radix(hex.get(i..i + 2).unwrap_or("00"), 16).unwrap_or(0);
+    (byte(0), byte(2), byte(4))
+}
+
 /// The 8×8 glyph of a character (ASCII and the Greek letters); `?` for anything else.
 fn glyph(c: char) -> [u8; 8] {
     let code = c as u32;
@@ -188,7 +325,8 @@ fn draw_text(
     paint.set_color_rgba8(rgb.0, rgb.1, rgb.2, 255);
     let s = scale as f32;
     let mut left = x;
-    for c in text.chars() {
+    // The font's γ reads like a v: spell it.
+    for c in text.replace('γ', "gamma").chars() {
         // Bit k of row r is the pixel in column k (the least significant bit is leftmost).
         for (row, bits) in glyph(c).iter().enumerate() {
             for col in 0..8 {

@@ -414,6 +414,25 @@ pub fn plot_run(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> 
         let path = out.join(file);
         write_atomic(&path, svg.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
         written.push(path);
+        // The same figure as a picture.
+        let column = |name: &str| header.iter().position(|h| *h == name);
+        let cycle = column("cycle").ok_or_else(|| format!("{}: no cycle column", dir.display()))?;
+        let series: Vec<(&str, Vec<(f64, f64)>)> = quantities
+            .iter()
+            .filter_map(|(q, label)| {
+                column(q).map(|c| (*label, rows.iter().map(|r| (r[cycle], r[c])).collect()))
+            })
+            .collect();
+        let png = crate::io::picture::line_chart_png(
+            &format!("Run {name}: {what} against t/P"),
+            &subtitle,
+            "t/P",
+            y_label,
+            &series,
+        )?;
+        let path = out.join(file.replace(".svg", ".png"));
+        write_atomic(&path, &png).map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path);
     }
     Ok(written)
 }

@@ -204,6 +204,8 @@ fn plot_draws_a_run_folder_and_explains_a_vary_sweep() {
             svg.contains("<polyline") && svg.contains("N = 40, A = 7, P = 20"),
             "{name}"
         );
+        let png = std::fs::read(run.join(name.replace(".svg", ".png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{name} as a picture");
     }
     let sweep = dir.join("vary");
     let o = swirl(&[
