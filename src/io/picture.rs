@@ -77,15 +77,7 @@ pub fn render_png(
         paint.set_color_rgba8(r, g, b, 255);
         let (px, py) = to_pixel(d.position[i].x, d.position[i].y);
         let disk_radius = 0.5 * d.diameter[i] as f32 * scale * 0.95;
-        if let Some(path) = PathBuilder::from_circle(px, py, disk_radius) {
-            pixmap.fill_path(
-                &path,
-                &paint,
-                FillRule::Winding,
-                Transform::identity(),
-                None,
-            );
-        }
+        fill_circle(&mut pixmap, &paint, px, py, disk_radius);
     }
     let line_width = (size as f32 / 400.0).max(1.0);
     let mut bridges = 0;
@@ -142,16 +134,9 @@ pub fn render_png(
                 {
                     pixmap.fill_rect(rect, &paint, Transform::identity(), None);
                 }
-            } else if let Some(path) =
-                PathBuilder::from_circle(x + glyph / 2.0, y + glyph / 2.0, glyph / 2.0)
-            {
-                pixmap.fill_path(
-                    &path,
-                    &paint,
-                    FillRule::Winding,
-                    Transform::identity(),
-                    None,
-                );
+            } else {
+                let r = glyph / 2.0;
+                fill_circle(&mut pixmap, &paint, x + r, y + r, r);
             }
             x += glyph * 1.5;
             x = draw_text(&mut pixmap, x, y, label, text_scale, (0, 0, 0)) + glyph * 1.5;
@@ -290,6 +275,12 @@ pub fn line_chart_png(
     pixmap
         .encode_png()
         .map_err(|e| format!("cannot encode PNG: {e}"))
+}
+
+fn fill_circle(pixmap: &mut Pixmap, paint: &Paint, x: f32, y: f32, radius: f32) {
+    if let Some(path) = PathBuilder::from_circle(x, y, radius) {
+        pixmap.fill_path(&path, paint, FillRule::Winding, Transform::identity(), None);
+    }
 }
 
 /// The colour of series `k`, the same as `io::svg::colour(k)`.

@@ -7,8 +7,12 @@ use swirl::analysis::order::OrderAnalysis;
 use swirl::config::Config;
 use swirl::io::xyz::{read_frame, write_frame};
 
-#[test]
-fn written_frames_read_back_positions_velocities_and_spins() {
+/// The default disks 2000 steps into a fast drive (P = 10), so that they move and spin, with
+/// their order.
+fn moving_state() -> (
+    swirl::engine::state::World,
+    Vec<swirl::analysis::order::DiskOrder>,
+) {
     let mut config = Config::default();
     config.drive.period = 10.0;
     let (mut world, mut stepper) = common::default_start(&config);
@@ -16,6 +20,12 @@ fn written_frames_read_back_positions_velocities_and_spins() {
         stepper.step(&mut world);
     }
     let orders = OrderAnalysis::default().analyze(&world.disks.position, &config.order);
+    (world, orders)
+}
+
+#[test]
+fn written_frames_read_back_positions_velocities_and_spins() {
+    let (world, orders) = moving_state();
     let text = write_frame(&world, &orders);
     let back = read_frame(&text).unwrap();
     assert_eq!(back.positions.len(), 250);
@@ -112,13 +122,7 @@ fn read_with_ase(path: &std::path::Path) -> Option<String> {
 
 #[test]
 fn ase_reads_positions_velocities_spins_and_radii_of_a_snapshot() {
-    let mut config = Config::default();
-    config.drive.period = 10.0;
-    let (mut world, mut stepper) = common::default_start(&config);
-    for _ in 0..2000 {
-        stepper.step(&mut world);
-    }
-    let orders = OrderAnalysis::default().analyze(&world.disks.position, &config.order);
+    let (world, orders) = moving_state();
     let dir = std::env::temp_dir().join(format!("swirl-ase-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("snapshot.xyz");
