@@ -29,7 +29,13 @@ use study::{merge, plot, sensitivity, sweep};
         The embedded default is the paper's first snapshot figure: dry disks, N = 250, \
         A = 7, P = 120, γ_b = 0.1, run for 10 cycles (the paper's protocol, 100 cycles, \
         with --paper). Every parameter can be changed with a TOML file (--config) and \
-        --set key=value."
+        --set key=value.",
+    after_help = "Examples:\n  \
+        swirl run                                   # the default state point into ./out\n  \
+        swirl run --set wet=true --set A=9.5 --set P=55 --paper --out wet\n  \
+        swirl plot out                              # the run's time series\n  \
+        swirl validate                              # the validation suite and its report\n  \
+        swirl <COMMAND> --help                      # each command's options and examples"
 )]
 struct Cli {
     #[command(subcommand)]
