@@ -104,8 +104,18 @@ fn read_with_ase(path: &std::path::Path) -> Option<String> {
         .output();
     match out {
         Ok(o) if o.status.success() => Some(String::from_utf8_lossy(&o.stdout).into_owned()),
-        Ok(o) if String::from_utf8_lossy(&o.stderr).contains("No module named 'ase'") => {
-            eprintln!("skipped: ASE is not installed (pip install ase)");
+        Ok(o)
+            if ["ModuleNotFoundError", "ImportError"]
+                .iter()
+                .any(|e| String::from_utf8_lossy(&o.stderr).contains(e)) =>
+        {
+            eprintln!(
+                "skipped: ASE cannot be imported (pip install ase): {}",
+                String::from_utf8_lossy(&o.stderr)
+                    .lines()
+                    .last()
+                    .unwrap_or("")
+            );
             None
         }
         Err(e) => {
