@@ -402,34 +402,22 @@ pub fn plot_run(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> 
     let out = out.map_or_else(|| dir.to_path_buf(), Path::to_path_buf);
     fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut written = Vec::new();
+    let column = |name: &str| header.iter().position(|h| *h == name);
+    let cycle = column("cycle").ok_or_else(|| format!("{}: no cycle column", path.display()))?;
     for (file, quantities, y_label, what) in figures {
-        let svg = crate::study::plot::timeseries_svg(
-            &header,
-            &rows,
-            &quantities,
-            y_label,
-            &format!("Run {name}: {what} against t/P"),
-            &subtitle,
-        );
-        let path = out.join(file);
-        write_atomic(&path, svg.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
-        written.push(path);
-        // The same figure as a picture.
-        let column = |name: &str| header.iter().position(|h| *h == name);
-        let cycle = column("cycle").ok_or_else(|| format!("{}: no cycle column", dir.display()))?;
         let series: Vec<(&str, Vec<(f64, f64)>)> = quantities
             .iter()
             .filter_map(|(q, label)| {
                 column(q).map(|c| (*label, rows.iter().map(|r| (r[cycle], r[c])).collect()))
             })
             .collect();
-        let png = crate::io::picture::line_chart_png(
-            &format!("Run {name}: {what} against t/P"),
-            &subtitle,
-            "t/P",
-            y_label,
-            &series,
-        )?;
+        let title = format!("Run {name}: {what} against t/P");
+        let svg = crate::study::plot::timeseries_svg(&series, y_label, &title, &subtitle);
+        let path = out.join(file);
+        write_atomic(&path, svg.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path);
+        // The same figure as a picture.
+        let png = crate::io::picture::line_chart_png(&title, &subtitle, "t/P", y_label, &series)?;
         let path = out.join(file.replace(".svg", ".png"));
         write_atomic(&path, &png).map_err(|e| format!("{}: {e}", path.display()))?;
         written.push(path);

@@ -280,17 +280,8 @@ pub fn curves_svg(
                 py(p.y)
             );
         }
-        let ly = TOP + 12.0 + 18.0 * k as f64;
-        let lx = WIDTH - RIGHT + 12.0;
-        let _ = writeln!(
-            out,
-            r#"<line x1="{lx}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{} = {}</text>"#,
-            lx + 20.0,
-            lx + 26.0,
-            ly + 4.0,
-            escape(key_label(series)),
-            tick_label(*s)
-        );
+        let label = format!("{} = {}", escape(key_label(series)), tick_label(*s));
+        line_legend(&mut out, k, colour, &label);
     }
     let _ = writeln!(
         out,
@@ -717,23 +708,32 @@ pub fn figures(
     Ok(files)
 }
 
-/// One panel of a run's time series: the quantities of `timeseries.csv` (by column name)
-/// drawn against t/P, each as a line, on a shared linear axis from 0.
+/// The legend entry `k` of a line figure: a short line in `colour`, then `label` (already
+/// escaped), in the right margin.
+fn line_legend(out: &mut String, k: usize, colour: &str, label: &str) {
+    let ly = TOP + 12.0 + 18.0 * k as f64;
+    let lx = WIDTH - RIGHT + 12.0;
+    let _ = writeln!(
+        out,
+        r#"<line x1="{lx}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{label}</text>"#,
+        lx + 20.0,
+        lx + 26.0,
+        ly + 4.0,
+    );
+}
+
+/// One panel of a run's time series: each series (label, points (t/P, value)) as a line,
+/// on a shared linear axis from 0.
 pub fn timeseries_svg(
-    header: &[&str],
-    rows: &[Vec<f64>],
-    quantities: &[(&str, &str)],
+    series: &[(&str, Vec<(f64, f64)>)],
     y_label: &str,
     title: &str,
     subtitle: &str,
 ) -> String {
-    let column = |name: &str| header.iter().position(|h| *h == name);
-    let cycle = column("cycle");
-    let xs = Scale::of(rows.iter().filter_map(|r| cycle.map(|c| r[c])));
-    let top = quantities
-        .iter()
-        .filter_map(|(q, _)| column(q))
-        .flat_map(|c| rows.iter().map(move |r| r[c]))
+    let points = || series.iter().flat_map(|(_, p)| p.iter());
+    let xs = Scale::of(points().map(|p| p.0));
+    let top = points()
+        .map(|p| p.1)
         .filter(|v| v.is_finite())
         .fold(0.0f64, f64::max);
     let ys = Scale {
@@ -744,30 +744,18 @@ pub fn timeseries_svg(
     let (plot_w, plot_h) = frame(&mut out, title, subtitle, Some(&xs), &ys, "t/P", y_label);
     let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
     let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
-    for (k, (q, label)) in quantities.iter().enumerate() {
-        let (Some(c), Some(x)) = (column(q), cycle) else {
-            continue;
-        };
+    for (k, (label, pts)) in series.iter().enumerate() {
         let colour = svg::colour(k);
-        let line: Vec<String> = rows
+        let line: Vec<String> = pts
             .iter()
-            .map(|r| format!("{:.1},{:.1}", px(r[x]), py(r[c])))
+            .map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y)))
             .collect();
         let _ = writeln!(
             out,
             r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.2"/>"#,
             line.join(" ")
         );
-        let ly = TOP + 12.0 + 18.0 * k as f64;
-        let lx = WIDTH - RIGHT + 12.0;
-        let _ = writeln!(
-            out,
-            r#"<line x1="{lx}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}</text>"#,
-            lx + 20.0,
-            lx + 26.0,
-            ly + 4.0,
-            escape(label)
-        );
+        line_legend(&mut out, k, colour, &escape(label));
     }
     svg::close(&mut out);
     out
