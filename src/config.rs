@@ -6,7 +6,7 @@
 //! physical consistency, and written back as TOML that reads in again unchanged.
 
 pub use crate::engine::contact::NormalLaw;
-use crate::engine::contact::{BridgeLaw, ContactModel, SpringDashpot};
+use crate::engine::contact::{BridgeLaw, ContactModel, FrictionLoad, HertzScale, SpringDashpot};
 use crate::engine::state::{Container, Disks, World};
 use crate::engine::step::{Laws, Stepper};
 use crate::Vec2;
@@ -112,6 +112,9 @@ pub struct Capillary {
     pub strength: f64,
     /// Surface gap `r_crit` beyond which a bridge ruptures.
     pub rupture_distance: f64,
+    /// The normal force of a bridged contact's Coulomb limit: `elastic`, the spring–dashpot
+    /// force `F_n` (the default), or `total`, `F_n − C` with the bridge's pull.
+    pub friction_load: FrictionLoad,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -122,6 +125,9 @@ pub struct ContactOptions {
     pub normal_law: NormalLaw,
     /// Clamp the normal force at zero (no attraction at the end of a damped contact).
     pub clamp_normal: bool,
+    /// The Hertz factor: `diameter`, `sqrt(δ/d)` as the paper writes it (the default), or
+    /// `effective-radius`, `sqrt(δ R_eff)` as LAMMPS's `hertz/history` does.
+    pub hertz_scale: HertzScale,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -175,6 +181,12 @@ pub struct Order {
     pub window: f64,
     /// Disks with fewer neighbours are disordered.
     pub min_neighbors: usize,
+    /// A hexagonal disk also needs at least this many neighbours (6: the six of the
+    /// triangular lattice; 3: any disk whose q6 falls in the window, such as a crystallite's
+    /// surface disks).
+    pub hexagonal_min_neighbors: usize,
+    /// A square disk needs exactly four neighbours (the four of the square lattice).
+    pub square_exactly_four: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -262,6 +274,7 @@ impl Default for Capillary {
             wet: false,
             strength: 10.0,
             rupture_distance: 0.1,
+            friction_load: FrictionLoad::Elastic,
         }
     }
 }
@@ -271,6 +284,7 @@ impl Default for ContactOptions {
         ContactOptions {
             normal_law: NormalLaw::Hertz,
             clamp_normal: false,
+            hertz_scale: HertzScale::Diameter,
         }
     }
 }
@@ -297,14 +311,19 @@ impl Default for Protocol {
     }
 }
 
+/// The default rule is the one validation case 13 picks on reference packings by a criterion
+/// stated in advance (at most 5 % ordered on amorphous packings, lattices with noise 0.02σ
+/// recognised, then the most of a crystallite read as hexagonal); docs/MODEL.md.
 impl Default for Order {
     fn default() -> Self {
         Order {
             cutoff: 1.2,
             hexagonal_q6: 0.7408,
             square_q6: 0.5863,
-            window: 0.07,
+            window: 0.03,
             min_neighbors: 3,
+            hexagonal_min_neighbors: 6,
+            square_exactly_four: true,
         }
     }
 }
@@ -522,6 +541,7 @@ impl Config {
             tangential_damping: params.tangential_damping,
             law: self.contact.normal_law,
             clamp_normal: self.contact.clamp_normal,
+            hertz_scale: self.contact.hertz_scale,
         }
     }
 
@@ -532,6 +552,7 @@ impl Config {
             bridge: self.capillary.wet.then_some(BridgeLaw {
                 strength: self.capillary.strength,
                 rupture_distance: self.capillary.rupture_distance,
+                friction_load: self.capillary.friction_load,
             }),
         }
     }

@@ -85,14 +85,21 @@ pub fn q6_of_bonds(bonds: &[Vec2]) -> f64 {
     q6_from_sums(sums, bonds.len())
 }
 
-/// The classification rule: windows around the hexagonal and square q6 values, and a
-/// minimum neighbour count.
+/// The classification rule: windows around the hexagonal and square q6 values, a minimum
+/// neighbour count for both classes, and the neighbour counts each class needs
+/// (`hexagonal_min_neighbors`, `square_exactly_four`).
 pub fn classify(q6: f64, neighbors: usize, rule: &Order) -> OrderClass {
+    let hexagonal_count = neighbors >= rule.hexagonal_min_neighbors;
+    let square_count = !rule.square_exactly_four || neighbors == 4;
     if neighbors < rule.min_neighbors {
         OrderClass::Disordered
     } else if (q6 - rule.hexagonal_q6).abs() <= rule.window {
-        OrderClass::Hexagonal
-    } else if (q6 - rule.square_q6).abs() <= rule.window {
+        if hexagonal_count {
+            OrderClass::Hexagonal
+        } else {
+            OrderClass::Disordered
+        }
+    } else if (q6 - rule.square_q6).abs() <= rule.window && square_count {
         OrderClass::Square
     } else {
         OrderClass::Disordered

@@ -191,6 +191,13 @@ struct SensitivityArgs {
     /// Minimum neighbour counts to try.
     #[arg(long, value_delimiter = ',', default_value = "2,3,4")]
     min_neighbors: Vec<usize>,
+    /// Neighbour counts a hexagonal disk needs at least, to try (6: the triangular lattice's
+    /// six).
+    #[arg(long, value_delimiter = ',', default_value = "3")]
+    hexagonal_min_neighbors: Vec<usize>,
+    /// Whether a square disk needs exactly four neighbours, to try (`false,true` for both).
+    #[arg(long, value_delimiter = ',', default_value = "false")]
+    square_exactly_four: Vec<bool>,
     /// Write the table (Markdown) and the per-point numbers (CSV) here.
     #[arg(long, short)]
     out: Option<PathBuf>,

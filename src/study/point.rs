@@ -124,7 +124,7 @@ mod tests {
         let (second, kept) = run_point(&config, &dir, None, &stop, "again").unwrap();
         assert_eq!(second, PointOutcome::Kept);
         assert_eq!(kept.checksum, ran.checksum);
-        config.order.window = 0.03;
+        config.order.window = 0.05;
         let (third, re) = run_point(&config, &dir, None, &stop, "again").unwrap();
         assert_eq!(third, PointOutcome::Reclassified);
         assert_eq!(re.checksum, ran.checksum, "the trajectory is not rerun");

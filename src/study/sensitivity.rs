@@ -15,6 +15,8 @@ pub struct Classifier {
     pub cutoff: f64,
     pub window: f64,
     pub min_neighbors: usize,
+    pub hexagonal_min_neighbors: usize,
+    pub square_exactly_four: bool,
 }
 
 impl Classifier {
@@ -23,6 +25,8 @@ impl Classifier {
             cutoff: order.cutoff,
             window: order.window,
             min_neighbors: order.min_neighbors,
+            hexagonal_min_neighbors: order.hexagonal_min_neighbors,
+            square_exactly_four: order.square_exactly_four,
         }
     }
 
@@ -37,11 +41,25 @@ impl Classifier {
         Ok(())
     }
 
+    /// The neighbour conditions in words: `N_b ≥ 3`, with `hex ≥ 6` and `sq = 4` where set.
+    pub fn neighbours(&self) -> String {
+        let mut text = format!("N_b ≥ {}", self.min_neighbors);
+        if self.hexagonal_min_neighbors > self.min_neighbors {
+            let _ = write!(text, ", hex ≥ {}", self.hexagonal_min_neighbors);
+        }
+        if self.square_exactly_four {
+            text.push_str(", sq = 4");
+        }
+        text
+    }
+
     fn rule(&self, base: &Order) -> Order {
         Order {
             cutoff: self.cutoff,
             window: self.window,
             min_neighbors: self.min_neighbors,
+            hexagonal_min_neighbors: self.hexagonal_min_neighbors,
+            square_exactly_four: self.square_exactly_four,
             ..base.clone()
         }
     }
@@ -50,6 +68,8 @@ impl Classifier {
         (self.cutoff - other.cutoff).abs() < 1e-12
             && (self.window - other.window).abs() < 1e-12
             && self.min_neighbors == other.min_neighbors
+            && self.hexagonal_min_neighbors == other.hexagonal_min_neighbors
+            && self.square_exactly_four == other.square_exactly_four
     }
 }
 
@@ -290,19 +310,20 @@ pub fn score(
             .and_then(|k| deviation(points, k).0);
         let _ = writeln!(
             md,
-            "**Best fit:** cutoff r_q = {}, window ±{}, at least {} neighbours (RMS {}). \
-             **Default:** cutoff {}, window ±{}, at least {} neighbours (RMS {}).\n",
+            "**Closest to the paper:** cutoff r_q = {}, window ±{}, {} (RMS {}). \
+             **Default** (frozen by validation case 13 on reference packings, not by this \
+             score): cutoff {}, window ±{}, {} (RMS {}).\n",
             c.cutoff,
             c.window,
-            c.min_neighbors,
+            c.neighbours(),
             fmt(*rms),
             default.cutoff,
             default.window,
-            default.min_neighbors,
+            default.neighbours(),
             fmt(default_rms)
         );
     }
-    md.push_str("| r_q | window | min N_b |");
+    md.push_str("| r_q | window | neighbours |");
     for i in 0..targets.len() {
         let _ = write!(md, " T{} |", i + 1);
     }
@@ -320,7 +341,9 @@ pub fn score(
         let _ = write!(
             md,
             "| {}{mark} | ±{} | {} |",
-            c.cutoff, c.window, c.min_neighbors
+            c.cutoff,
+            c.window,
+            c.neighbours()
         );
         for v in values {
             let _ = write!(md, " {} |", fmt(*v));
@@ -347,7 +370,7 @@ pub fn score(
             .flatten()
             .collect();
         md.push_str("\n## f_hex / f_sq of three state points under every classifier\n\n");
-        md.push_str("| r_q | window | min N_b |");
+        md.push_str("| r_q | window | neighbours |");
         for p in &reps {
             let _ = write!(
                 md,
@@ -364,7 +387,9 @@ pub fn score(
             let _ = write!(
                 md,
                 "| {}{mark} | ±{} | {} |",
-                c.cutoff, c.window, c.min_neighbors
+                c.cutoff,
+                c.window,
+                c.neighbours()
             );
             for p in &reps {
                 let _ = write!(md, " {:.3} / {:.3} |", p.f_hex[k], p.f_sq[k]);
@@ -374,14 +399,15 @@ pub fn score(
     }
 
     let mut csv = String::from(
-        "sweep,point,P,A,gamma_b,N,wet,seed,frames,cutoff,window,min_neighbors,f_hex,f_sq\n",
+        "sweep,point,P,A,gamma_b,N,wet,seed,frames,cutoff,window,min_neighbors,\
+         hexagonal_min_neighbors,square_exactly_four,f_hex,f_sq\n",
     );
     for p in points {
         for (k, c) in classifiers.iter().enumerate() {
             let r = &p.row;
             let _ = writeln!(
                 csv,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 p.sweep,
                 r.point,
                 r.period,
@@ -394,6 +420,8 @@ pub fn score(
                 c.cutoff,
                 c.window,
                 c.min_neighbors,
+                c.hexagonal_min_neighbors,
+                c.square_exactly_four,
                 p.f_hex[k],
                 p.f_sq[k]
             );
@@ -435,6 +463,8 @@ mod tests {
                 cutoff: 1.2,
                 window: w,
                 min_neighbors: 3,
+                hexagonal_min_neighbors: 3,
+                square_exactly_four: false,
             })
             .collect();
         let p =

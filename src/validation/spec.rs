@@ -63,6 +63,7 @@ pub const CASE_FILES: &[(&str, &str)] = case_files!(
     "10-neighbours",
     "11-determinism",
     "12-golden",
+    "13-classifier",
 );
 
 impl CaseSpec {

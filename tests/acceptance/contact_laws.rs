@@ -24,9 +24,85 @@ const DT: f64 = 4.443882e-5;
 fn hertz_normal_force_at_rest_is_k_delta_to_the_three_halves() {
     let law = paper_pair_laws(false).spring_dashpot;
     let delta: f64 = 1e-3;
-    let f = normal_force(&law, law.contact_factor(delta, 1.0), delta, 0.0, 0.5);
+    let f = normal_force(&law, law.contact_factor(delta, 1.0, 0.25), delta, 0.0, 0.5);
     // sqrt(δ/d) k_n δ with d = 1; exact up to rounding.
     assert_relative_eq!(f, 1e6 * delta * delta.sqrt(), max_relative = 1e-15);
+}
+
+/// A resting contact of two unit disks (or a unit disk on the wall, `partner = None`)
+/// at overlap `δ` with stored shear `ξ`.
+fn resting_contact(overlap: f64, wall: bool) -> ContactGeometry {
+    ContactGeometry {
+        overlap,
+        normal_x: 1.0,
+        normal_y: 0.0,
+        normal_velocity: 0.0,
+        tangential_velocity: 0.0,
+        effective_mass: if wall { 1.0 } else { 0.5 },
+        diameter: 1.0,
+        effective_radius: if wall { 0.5 } else { 0.25 },
+        arm_i: 0.5,
+        arm_j: if wall { 0.0 } else { 0.5 },
+    }
+}
+
+#[test]
+fn effective_radius_reading_of_the_hertz_factor_is_sqrt_delta_r_eff() {
+    // The paper's sqrt(δ/d) against LAMMPS's sqrt(δ R_eff): at σ = 1 the factor is
+    // sqrt(δ/4) for a pair (R_eff = 1/4) and sqrt(δ/2) on the wall (R_eff = R_i = 1/2), so
+    // the resting force is k_n δ^{3/2} times 1/2 and 1/sqrt(2).
+    let delta: f64 = 1e-3;
+    for (wall, ratio) in [(false, 0.5), (true, 0.5f64.sqrt())] {
+        let mut c = Config::default();
+        let paper = if wall { c.wall_model() } else { c.pair_model() };
+        c.contact.hertz_scale = HertzScale::EffectiveRadius;
+        let lammps = if wall { c.wall_model() } else { c.pair_model() };
+        let g = resting_contact(delta, wall);
+        let before = ContactMemory::default();
+        let f_paper = paper.evaluate_exact(&g, before, DT).force_x;
+        let f_lammps = lammps.evaluate_exact(&g, before, DT).force_x;
+        assert_relative_eq!(f_paper, 1e6 * delta.powf(1.5), max_relative = 1e-14);
+        assert_relative_eq!(f_lammps, ratio * f_paper, max_relative = 1e-14);
+        // Both springs and both dashpots carry the factor: the tangential force too.
+        let sheared = ContactMemory {
+            shear_displacement: 1e-5,
+            bridge: false,
+        };
+        let t_paper = paper.evaluate_exact(&g, sheared, DT).force_y;
+        let t_lammps = lammps.evaluate_exact(&g, sheared, DT).force_y;
+        assert_relative_eq!(t_lammps, ratio * t_paper, max_relative = 1e-14);
+    }
+    // The geometry builders give R_eff: R_i R_j/(R_i + R_j) for a pair, R_i at the wall.
+    let pair = pair_geometry(0.99, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.4, 0.5);
+    assert_relative_eq!(pair.effective_radius, 0.5 * 0.7 / 1.2, max_relative = 1e-15);
+}
+
+#[test]
+fn total_friction_load_makes_a_resting_bridged_contact_frictionless() {
+    // A wet pair at rest where the elastic force balances the bridge: k δ^{3/2} = C.
+    let mut c = Config::default();
+    c.capillary.wet = true;
+    let strength = c.capillary.strength;
+    let delta = (strength / c.particle.normal_stiffness).powf(2.0 / 3.0);
+    let g = resting_contact(delta, false);
+    let bridged = ContactMemory {
+        shear_displacement: 1e-2,
+        bridge: true,
+    };
+    let elastic = c.pair_model();
+    c.capillary.friction_load = FrictionLoad::Total;
+    let total = c.pair_model();
+    let mu = c.particle.friction;
+    let e = elastic.evaluate_exact(&g, bridged, DT);
+    let t = total.evaluate_exact(&g, bridged, DT);
+    // The normal force on i is F_n − C ≈ 0 under both readings.
+    assert!(e.force_x.abs() < 1e-9 * strength && t.force_x == e.force_x);
+    // Elastic load: the Coulomb limit is μ F_n = μ C, and the spring
+    // (k_t ξ sqrt(δ) ≈ 61 > μ C) is truncated to it.
+    assert!(e.sliding && t.sliding);
+    assert_relative_eq!(e.force_y.abs(), mu * strength, max_relative = 1e-9);
+    // Total load: the limit is μ |F_n − C|, nearly zero.
+    assert!(t.force_y.abs() < 1e-9 * mu * strength, "{}", t.force_y);
 }
 
 #[test]
@@ -35,7 +111,7 @@ fn linear_normal_law_has_no_square_root_factor() {
     let mut c = c;
     c.contact.normal_law = NormalLaw::Linear;
     let law = c.spring_dashpot(&c.particle);
-    assert_eq!(law.contact_factor(1e-3, 1.0), 1.0);
+    assert_eq!(law.contact_factor(1e-3, 1.0, 0.25), 1.0);
     assert_relative_eq!(
         normal_force(&law, 1.0, 1e-3, -2.0, 0.5),
         1e3 + 60.0,
@@ -48,7 +124,7 @@ fn normal_damping_repels_on_approach_and_can_attract_on_separation_unless_clampe
     let free = wall_law(false).spring_dashpot;
     let clamped = wall_law(true).spring_dashpot;
     let delta = 1e-6;
-    let factor = free.contact_factor(delta, 1.0);
+    let factor = free.contact_factor(delta, 1.0, 0.5);
     // Approaching (u_n < 0): damping adds repulsion.
     assert!(
         normal_force(&free, factor, delta, -1.0, 1.0)
@@ -138,6 +214,7 @@ fn bridge_forms_only_at_contact_holds_until_the_critical_gap_then_stays_broken()
     let law = BridgeLaw {
         strength: 10.0,
         rupture_distance: 0.1,
+        friction_load: FrictionLoad::Elastic,
     };
     // Approach inside r_crit without having touched: nothing.
     let b = bridge_force(&law, 0.05, false);

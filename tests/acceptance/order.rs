@@ -130,11 +130,15 @@ fn lattice_interiors_are_classified_hexagonal_and_square() {
 }
 
 #[test]
-fn classification_windows_and_minimum_neighbour_count() {
-    // The default windows (±0.07, chosen in reports/paper/README.md) around the two centres.
+fn classification_windows_and_neighbour_counts() {
+    // The default rule (validation case 13): windows ±0.03, a hexagonal disk needs six
+    // neighbours or more, a square one exactly four.
     let rule = Order::default();
     let w = rule.window;
-    assert_eq!(w, 0.07);
+    assert_eq!(
+        (w, rule.hexagonal_min_neighbors, rule.square_exactly_four),
+        (0.03, 6, true)
+    );
     assert_eq!(
         classify(0.7408 + w - 0.001, 6, &rule),
         OrderClass::Hexagonal
@@ -148,8 +152,24 @@ fn classification_windows_and_minimum_neighbour_count() {
         classify(0.5863 - w - 0.001, 4, &rule),
         OrderClass::Disordered
     );
-    // Between the windows (they do not overlap below ±0.077).
-    assert_eq!(classify(0.6635, 6, &rule), OrderClass::Disordered);
-    assert_eq!(classify(0.7408, 2, &rule), OrderClass::Disordered);
+    // The neighbour counts: a surface disk with three bonds at lattice angles (q6 = 0.7408
+    // exactly) is not hexagonal; four bonds at 90° with a fifth neighbour are not square.
+    assert_eq!(classify(0.7408, 3, &rule), OrderClass::Disordered);
+    assert_eq!(classify(0.7408, 5, &rule), OrderClass::Disordered);
+    assert_eq!(classify(0.7408, 7, &rule), OrderClass::Hexagonal);
+    assert_eq!(classify(0.5863, 5, &rule), OrderClass::Disordered);
+    assert_eq!(classify(0.5863, 3, &rule), OrderClass::Disordered);
+    // The earlier rule, N_b ≥ 3 for both: the same surface disk reads hexagonal.
+    let earlier = Order {
+        window: 0.07,
+        hexagonal_min_neighbors: 3,
+        square_exactly_four: false,
+        ..Order::default()
+    };
+    assert_eq!(classify(0.7408, 3, &earlier), OrderClass::Hexagonal);
+    assert_eq!(classify(0.5863, 5, &earlier), OrderClass::Square);
+    // Between the windows, and below the minimum neighbour count.
+    assert_eq!(classify(0.6635, 6, &earlier), OrderClass::Disordered);
+    assert_eq!(classify(0.7408, 2, &earlier), OrderClass::Disordered);
     assert_eq!(classify(0.3125, 8, &rule), OrderClass::Disordered);
 }

@@ -21,8 +21,9 @@ fn clustered_state_has_formed_a_hexagonal_cluster() {
     assert_eq!(world.step, Scenario::Clustered.preparation_steps());
     let orders = OrderAnalysis::default().analyze(&world.disks.position, &config.order);
     let f = fractions(&orders);
-    // Several times the random gas (below 0.045): the cluster is there.
-    assert!(f.hexagonal > 0.2, "f_hex = {}", f.hexagonal);
+    // Ten times the random gas, whose ordered fraction under the default rule is below 0.005
+    // (validation case 13): the cluster is there.
+    assert!(f.hexagonal > 0.05, "f_hex = {}", f.hexagonal);
     // Dense: most disks have at least four neighbours within the q6 cutoff.
     let dense = orders.iter().filter(|o| o.neighbors >= 4).count();
     assert!(

@@ -197,6 +197,10 @@ fn sensitivity_reclassifies_the_kept_frames() {
         "0.03,0.07",
         "--min-neighbors",
         "3",
+        "--hexagonal-min-neighbors",
+        "6",
+        "--square-exactly-four",
+        "true",
         "--out",
         report.to_str().unwrap(),
     ]));
@@ -209,9 +213,9 @@ fn sensitivity_reclassifies_the_kept_frames() {
     let results = rows(&dir);
     for line in csv.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
-        if f[9] == "1.2" && f[10] == "0.07" {
+        if f[9] == "1.2" && f[10] == "0.03" {
             let row = results.iter().find(|r| r.point == f[1]).unwrap();
-            let f_hex: f64 = f[12].parse().unwrap();
+            let f_hex: f64 = f[14].parse().unwrap();
             assert!((f_hex - row.f_hex).abs() < 1e-12, "{line} vs {}", row.f_hex);
         }
     }
@@ -266,7 +270,7 @@ fn a_new_classification_reclassifies_finished_points_from_their_frames() {
     let dir = local_sweep("reclassify");
     let d = dir.to_str().unwrap();
     let before = rows(&dir);
-    let narrow = "order.window=0.03";
+    let narrow = "order.window=0.02";
     let out = swirl(&[
         "sweep",
         TINY,
@@ -312,5 +316,5 @@ fn a_new_classification_reclassifies_finished_points_from_their_frames() {
     }
     let summary = std::fs::read_to_string(dir.join("points/A=2_seed=1/summary.json")).unwrap();
     assert!(summary.contains("\"classified_from_frames\": true"));
-    assert!(summary.contains("\"window\": 0.03"));
+    assert!(summary.contains("\"window\": 0.02"));
 }

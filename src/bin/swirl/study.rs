@@ -245,11 +245,17 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<(), String> {
     for &cutoff in &args.cutoffs {
         for &window in &args.windows {
             for &min_neighbors in &args.min_neighbors {
-                classifiers.push(Classifier {
-                    cutoff,
-                    window,
-                    min_neighbors,
-                });
+                for &hexagonal_min_neighbors in &args.hexagonal_min_neighbors {
+                    for &square_exactly_four in &args.square_exactly_four {
+                        classifiers.push(Classifier {
+                            cutoff,
+                            window,
+                            min_neighbors,
+                            hexagonal_min_neighbors,
+                            square_exactly_four,
+                        });
+                    }
+                }
             }
         }
     }

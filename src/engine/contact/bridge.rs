@@ -7,6 +7,34 @@ pub struct BridgeLaw {
     pub strength: f64,
     /// Surface gap `r_crit` beyond which the bridge ruptures.
     pub rupture_distance: f64,
+    /// Which normal force loads the Coulomb limit of a bridged contact.
+    pub friction_load: FrictionLoad,
+}
+
+/// The normal force `N` of the Coulomb limit `μ |N|` of a touching pair that a bridge pulls
+/// together. The paper does not say; the two readings differ most for a resting bridged
+/// contact, where the elastic force balances the pull, `F_n ≈ C`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FrictionLoad {
+    /// `N = F_n`, the spring–dashpot force alone (the default): a resting bridged contact
+    /// holds `μ C` of tangential force.
+    Elastic,
+    /// `N = F_n − C`, the total normal force including the bridge's pull: a resting bridged
+    /// contact is nearly frictionless.
+    Total,
+}
+
+impl FrictionLoad {
+    /// `N` from the elastic normal force `F_n` and the bridge's attraction `C` (0 without a
+    /// bridge).
+    #[inline(always)]
+    pub fn normal_load(self, elastic: f64, attraction: f64) -> f64 {
+        match self {
+            FrictionLoad::Elastic => elastic,
+            FrictionLoad::Total => elastic - attraction,
+        }
+    }
 }
 
 /// The bridge force of one step and whether the bridge exists after it.

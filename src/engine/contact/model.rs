@@ -4,8 +4,8 @@
 //! [`ContactModel::evaluate_exact`]; no law is written twice.
 
 use super::{
-    bridge_force, contact_factor, is_first_step, normal_force, slip_interval, tangential,
-    BridgeLaw, NormalLaw,
+    bridge_force, contact_factor, hertz_argument, is_first_step, normal_force, slip_interval,
+    tangential, BridgeLaw, FrictionLoad, HertzScale, NormalLaw,
 };
 
 /// The spring–dashpot parameters of one kind of contact. Shared by disk–disk and disk–wall
@@ -24,15 +24,21 @@ pub struct SpringDashpot {
     pub tangential_damping: f64,
     /// Hertz (`sqrt(δ/d)` factor) or linear (factor 1).
     pub law: NormalLaw,
+    /// The length of the Hertz factor: `sqrt(δ/d)` (the paper) or `sqrt(δ R_eff)`.
+    pub hertz_scale: HertzScale,
     /// Clamp the normal force at zero.
     pub clamp_normal: bool,
 }
 
 impl SpringDashpot {
-    /// The factor that multiplies both springs and dashpots, `sqrt(δ/d)` (Hertz) or 1.
+    /// The factor that multiplies both springs and dashpots, `sqrt(δ/d)` or `sqrt(δ R_eff)`
+    /// (Hertz, by [`HertzScale`]) or 1 (linear).
     #[inline(always)]
-    pub fn contact_factor(&self, overlap: f64, diameter: f64) -> f64 {
-        contact_factor(self.law, overlap / diameter)
+    pub fn contact_factor(&self, overlap: f64, diameter: f64, effective_radius: f64) -> f64 {
+        contact_factor(
+            self.law,
+            hertz_argument(self.hertz_scale, overlap, diameter, effective_radius),
+        )
     }
 }
 
@@ -69,6 +75,9 @@ pub struct ContactGeometry {
     pub effective_mass: f64,
     /// The contact's diameter `d` of the Hertz factor.
     pub diameter: f64,
+    /// `R_eff = R_i R_j/(R_i + R_j)` for a pair, `R_i` at the wall (the Hertz factor's
+    /// length under [`HertzScale::EffectiveRadius`]).
+    pub effective_radius: f64,
     /// Torque arms `σ_i/2`, `σ_j/2` (the wall's is 0).
     pub arm_i: f64,
     pub arm_j: f64,
@@ -139,17 +148,21 @@ impl ContactModel {
         dt: f64,
     ) -> ContactOutcome {
         let law = &self.spring_dashpot;
-        let (attraction, bridge) = match &self.bridge {
+        let (attraction, bridge, friction_load) = match &self.bridge {
             Some(b) => {
                 let outcome = bridge_force(b, -g.overlap, before.bridge);
-                (outcome.attraction, outcome.bridge)
+                (outcome.attraction, outcome.bridge, b.friction_load)
             }
-            None => (0.0, false),
+            None => (0.0, false, FrictionLoad::Elastic),
         };
 
         // The touching branch, evaluated always and selected below.
         let relative_overlap = g.overlap / g.diameter;
-        let factor = contact_factor(law.law, relative_overlap);
+        // One square root whichever the reading: the argument is selected, not the factor.
+        let factor = contact_factor(
+            law.law,
+            hertz_argument(law.hertz_scale, g.overlap, g.diameter, g.effective_radius),
+        );
         let f_n = normal_force(law, factor, g.overlap, g.normal_velocity, g.effective_mass);
         let first_step = is_first_step(before.shear_displacement, g.overlap, g.normal_velocity, dt);
         let slip_time = if EXACT {
@@ -163,7 +176,7 @@ impl ContactModel {
             before.shear_displacement,
             g.tangential_velocity,
             g.effective_mass,
-            f_n,
+            friction_load.normal_load(f_n, attraction),
             slip_time,
         );
 

@@ -14,6 +14,35 @@ pub enum NormalLaw {
     Linear,
 }
 
+/// Which length makes the Hertz factor dimensionless: the paper writes `sqrt(δ/d)` with the
+/// contact's diameter `d`; LAMMPS's `hertz/history` (the model the paper cites) writes
+/// `sqrt(δ R_eff)` with `R_eff = R_i R_j/(R_i + R_j)` (`R_i` at the wall), lengths in the
+/// configuration's unit. With `σ = 1` the second is `1/2` of the first for a pair and
+/// `1/sqrt(2)` at the wall, so the same `k_n` and `γ_n` make softer, less damped contacts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HertzScale {
+    /// `sqrt(δ/d)`: the paper's text and the default.
+    Diameter,
+    /// `sqrt(δ R_eff)`: LAMMPS's Hertz prefactor, as an alternative reading.
+    EffectiveRadius,
+}
+
+/// The argument of [`contact_factor`]'s square root under a reading of the Hertz factor:
+/// `δ/d` or `δ R_eff`.
+#[inline(always)]
+pub fn hertz_argument(
+    scale: HertzScale,
+    overlap: f64,
+    diameter: f64,
+    effective_radius: f64,
+) -> f64 {
+    match scale {
+        HertzScale::Diameter => overlap / diameter,
+        HertzScale::EffectiveRadius => overlap * effective_radius,
+    }
+}
+
 /// The factor that multiplies both springs and both dashpots, given the relative overlap
 /// `δ/d`: `sqrt(δ/d)` for the Hertz law, 1 for the linear one. `d` is the contact's
 /// diameter (`(σ_i + σ_j)/2` for a pair, `σ_i` at the wall).

@@ -80,6 +80,7 @@ pub fn pair_geometry(
             - 0.5 * (diameter_i * spin_i + diameter_j * spin_j),
         effective_mass,
         diameter: contact_distance,
+        effective_radius: 0.25 * diameter_i * diameter_j / contact_distance,
         arm_i: 0.5 * diameter_i,
         arm_j: 0.5 * diameter_j,
     }

@@ -77,6 +77,7 @@ pub fn wall_geometry(disk: &WallKinematics) -> Option<ContactGeometry> {
         tangential_velocity: relative_velocity.dot(&tangent) - 0.5 * disk.diameter * disk.spin,
         effective_mass: disk.mass,
         diameter: disk.diameter,
+        effective_radius: 0.5 * disk.diameter,
         arm_i: 0.5 * disk.diameter,
         arm_j: 0.0,
     })

@@ -43,6 +43,7 @@ pub fn oblique_wall() -> CaseReport {
 }
 
 pub mod capillary;
+pub mod classifier;
 pub mod friction;
 pub mod golden;
 pub mod integrator;
@@ -98,6 +99,13 @@ pub fn golden() -> CaseReport {
     r
 }
 
+/// Case 13: the classification rule, chosen on reference packings.
+pub fn classifier() -> CaseReport {
+    let mut r = CaseReport::new("13-classifier");
+    classifier::run(&mut r);
+    r
+}
+
 /// Every case, in the order of the report.
 pub fn all() -> Vec<fn() -> CaseReport> {
     vec![
@@ -113,5 +121,6 @@ pub fn all() -> Vec<fn() -> CaseReport> {
         neighbours,
         determinism,
         golden,
+        classifier,
     ]
 }
