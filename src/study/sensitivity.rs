@@ -3,6 +3,7 @@
 //! numbers the paper reports (docs/MODEL.md, "What the paper reports").
 
 use crate::analysis::order::{classify, OrderAnalysis, OrderClass};
+use crate::analysis::statistics::{mean, sample_sd, standard_error};
 use crate::config::Order;
 use crate::study::ResultRow;
 use crate::Vec2;
@@ -82,6 +83,10 @@ pub struct PointFractions {
     /// Per classifier, in the order given.
     pub f_hex: Vec<f64>,
     pub f_sq: Vec<f64>,
+    /// Standard errors of the per-cycle means (the frames split into `averaged_cycles`
+    /// equal blocks), as the run's own error bar; `None` with fewer than two cycles.
+    pub f_hex_se: Vec<Option<f64>>,
+    pub f_sq_se: Vec<Option<f64>>,
 }
 
 impl PointFractions {
@@ -93,8 +98,9 @@ impl PointFractions {
         base: &Order,
         classifiers: &[Classifier],
     ) -> PointFractions {
-        let mut f_hex = vec![0.0; classifiers.len()];
-        let mut f_sq = vec![0.0; classifiers.len()];
+        // Per classifier, the per-frame fractions.
+        let mut hex_frames = vec![Vec::with_capacity(frames.len()); classifiers.len()];
+        let mut sq_frames = vec![Vec::with_capacity(frames.len()); classifiers.len()];
         let mut analysis = OrderAnalysis::default();
         let mut cutoffs: Vec<f64> = classifiers.iter().map(|c| c.cutoff).collect();
         cutoffs.sort_by(f64::total_cmp);
@@ -120,20 +126,29 @@ impl PointFractions {
                             OrderClass::Disordered => {}
                         }
                     }
-                    f_hex[k] += hex as f64 / n;
-                    f_sq[k] += sq as f64 / n;
+                    hex_frames[k].push(hex as f64 / n);
+                    sq_frames[k].push(sq as f64 / n);
                 }
             }
         }
-        let m = frames.len().max(1) as f64;
-        f_hex.iter_mut().for_each(|v| *v /= m);
-        f_sq.iter_mut().for_each(|v| *v /= m);
+        let cycles = row.averaged_cycles.max(1) as usize;
+        let block_error = |values: &[f64]| {
+            let per_block = values.len() / cycles;
+            if per_block == 0 || values.len() % cycles != 0 {
+                return None;
+            }
+            let means: Vec<f64> = values.chunks(per_block).map(mean).collect();
+            standard_error(&means)
+        };
+        let mean_of = |values: &Vec<f64>| if values.is_empty() { 0.0 } else { mean(values) };
         PointFractions {
             sweep: sweep.to_owned(),
-            row,
             frames: frames.len(),
-            f_hex,
-            f_sq,
+            f_hex: hex_frames.iter().map(mean_of).collect(),
+            f_sq: sq_frames.iter().map(mean_of).collect(),
+            f_hex_se: hex_frames.iter().map(|v| block_error(v)).collect(),
+            f_sq_se: sq_frames.iter().map(|v| block_error(v)).collect(),
+            row,
         }
     }
 }
@@ -400,14 +415,14 @@ pub fn score(
 
     let mut csv = String::from(
         "sweep,point,P,A,gamma_b,N,wet,seed,frames,cutoff,window,min_neighbors,\
-         hexagonal_min_neighbors,square_exactly_four,f_hex,f_sq\n",
+         hexagonal_min_neighbors,square_exactly_four,f_hex,f_hex_se,f_sq,f_sq_se\n",
     );
     for p in points {
         for (k, c) in classifiers.iter().enumerate() {
             let r = &p.row;
             let _ = writeln!(
                 csv,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 p.sweep,
                 r.point,
                 r.period,
@@ -423,7 +438,88 @@ pub fn score(
                 c.hexagonal_min_neighbors,
                 c.square_exactly_four,
                 p.f_hex[k],
-                p.f_sq[k]
+                optional(p.f_hex_se[k]),
+                p.f_sq[k],
+                optional(p.f_sq_se[k])
+            );
+        }
+    }
+    (md, csv)
+}
+
+fn optional(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| v.to_string())
+}
+
+/// A state point's name without its seed: `A=9.5_P=55_seed=2` → `A=9.5_P=55`.
+pub fn state_of(point: &str) -> &str {
+    match point.rfind("seed=") {
+        Some(at) => point[..at].trim_end_matches('_'),
+        None => point,
+    }
+}
+
+/// The points pooled over seeds, under every classifier: mean, sample standard deviation
+/// of the seeds, and the mean of the runs' block errors beside it. Markdown and CSV.
+pub fn states(points: &[PointFractions], classifiers: &[Classifier]) -> (String, String) {
+    let mut groups: BTreeMap<(String, String), Vec<&PointFractions>> = BTreeMap::new();
+    for p in points {
+        groups
+            .entry((p.sweep.clone(), state_of(&p.row.point).to_owned()))
+            .or_default()
+            .push(p);
+    }
+    let mut md = String::from(
+        "## State points, seeds pooled\n\nMean ± the seeds' sample standard deviation, with \
+         the mean block error of one run (standard error of its per-cycle means) in brackets.\n\n\
+         | sweep | state | seeds | rule | f_hex | f_sq |\n|---|---|---|---|---|---|\n",
+    );
+    let mut csv = String::from(
+        "sweep,state,seeds,cutoff,window,min_neighbors,hexagonal_min_neighbors,\
+         square_exactly_four,f_hex,f_hex_seed_sd,f_hex_block_se,f_sq,f_sq_seed_sd,f_sq_block_se\n",
+    );
+    let fmt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3}"));
+    for ((sweep, state), runs) in &groups {
+        for (k, c) in classifiers.iter().enumerate() {
+            let pool = |f: fn(&PointFractions, usize) -> f64| -> Vec<f64> {
+                runs.iter().map(|p| f(p, k)).collect()
+            };
+            let hex = pool(|p, k| p.f_hex[k]);
+            let sq = pool(|p, k| p.f_sq[k]);
+            let block = |f: fn(&PointFractions, usize) -> Option<f64>| -> Option<f64> {
+                let v: Option<Vec<f64>> = runs.iter().map(|p| f(p, k)).collect();
+                v.filter(|v| !v.is_empty()).map(|v| mean(&v))
+            };
+            let hex_block = block(|p, k| p.f_hex_se[k]);
+            let sq_block = block(|p, k| p.f_sq_se[k]);
+            let _ = writeln!(
+                md,
+                "| {sweep} | {state} | {} | ±{}, {} | {:.3} ± {} ({}) | {:.3} ± {} ({}) |",
+                runs.len(),
+                c.window,
+                c.neighbours(),
+                mean(&hex),
+                fmt(sample_sd(&hex)),
+                fmt(hex_block),
+                mean(&sq),
+                fmt(sample_sd(&sq)),
+                fmt(sq_block),
+            );
+            let _ = writeln!(
+                csv,
+                "{sweep},{state},{},{},{},{},{},{},{},{},{},{},{},{}",
+                runs.len(),
+                c.cutoff,
+                c.window,
+                c.min_neighbors,
+                c.hexagonal_min_neighbors,
+                c.square_exactly_four,
+                mean(&hex),
+                optional(sample_sd(&hex)),
+                optional(hex_block),
+                mean(&sq),
+                optional(sample_sd(&sq)),
+                optional(sq_block),
             );
         }
     }

@@ -217,8 +217,25 @@ fn sensitivity_reclassifies_the_kept_frames() {
             let row = results.iter().find(|r| r.point == f[1]).unwrap();
             let f_hex: f64 = f[14].parse().unwrap();
             assert!((f_hex - row.f_hex).abs() < 1e-12, "{line} vs {}", row.f_hex);
+            // So does the block error, the standard error of the per-cycle means.
+            let se: Option<f64> = f[15].parse().ok();
+            match (se, row.f_hex_se) {
+                (Some(a), Some(b)) => assert!((a - b).abs() < 1e-12, "{line} vs {b}"),
+                (a, b) => assert_eq!(a.is_some(), b.is_some(), "{line}"),
+            }
         }
     }
+    // The seeds pooled: one row per state point and classifier.
+    let states = std::fs::read_to_string(report.join("states.csv")).unwrap();
+    let state_names: std::collections::BTreeSet<String> = results
+        .iter()
+        .map(|r| swirl::study::sensitivity::state_of(&r.point).to_owned())
+        .collect();
+    assert_eq!(
+        states.lines().count(),
+        1 + state_names.len() * 4,
+        "{states}"
+    );
     let err = failed(&swirl(&["sensitivity", d, "--windows", "0"]));
     assert!(err.contains("window 0"), "{err}");
 }

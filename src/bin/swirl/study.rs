@@ -240,7 +240,7 @@ pub fn plot(args: PlotArgs) -> Result<(), String> {
 }
 
 pub fn sensitivity(args: SensitivityArgs) -> Result<(), String> {
-    use swirl::study::sensitivity::{score, Classifier};
+    use swirl::study::sensitivity::{score, states, Classifier};
     let mut classifiers = Vec::new();
     for &cutoff in &args.cutoffs {
         for &window in &args.windows {
@@ -270,11 +270,18 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<(), String> {
         return Err("no point with frames.txt found in the given sweep folders".into());
     }
     let default = Classifier::from_order(&Config::default().order);
-    let (table, csv) = score(&points, &classifiers, &default);
+    let (mut table, csv) = score(&points, &classifiers, &default);
+    let (pooled, states_csv) = states(&points, &classifiers);
+    table.push('\n');
+    table.push_str(&pooled);
     print!("{table}");
     if let Some(out) = &args.out {
         fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-        for (name, text) in [("README.md", &table), ("points.csv", &csv)] {
+        for (name, text) in [
+            ("README.md", &table),
+            ("points.csv", &csv),
+            ("states.csv", &states_csv),
+        ] {
             let path = out.join(name);
             write_atomic(&path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
         }
