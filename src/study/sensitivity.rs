@@ -134,7 +134,7 @@ impl PointFractions {
         let cycles = row.averaged_cycles.max(1) as usize;
         let block_error = |values: &[f64]| {
             let per_block = values.len() / cycles;
-            if per_block == 0 || values.len() % cycles != 0 {
+            if per_block == 0 || !values.len().is_multiple_of(cycles) {
                 return None;
             }
             let means: Vec<f64> = values.chunks(per_block).map(mean).collect();
