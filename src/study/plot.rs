@@ -319,7 +319,16 @@ pub fn colour_of(v: f64) -> String {
 
 /// The (x, y) plane with one coloured disk per state point (seed means), its value
 /// written inside, and a colour bar from 0 to 1.
-pub fn diagram_svg(rows: &[ResultRow], x: &str, y: &str, quantity: &str, title: &str) -> String {
+/// With `contour`, a dashed line where the ordered fraction `f_hex + f_sq` (seed means)
+/// crosses that value ([`contour_segments`]).
+pub fn diagram_svg(
+    rows: &[ResultRow],
+    x: &str,
+    y: &str,
+    quantity: &str,
+    title: &str,
+    contour: Option<f64>,
+) -> String {
     let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
     for r in rows {
         if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
@@ -370,6 +379,27 @@ pub fn diagram_svg(rows: &[ResultRow], x: &str, y: &str, quantity: &str, title: 
             );
         }
     }
+    if let Some(level) = contour {
+        let to_px = |(px, py): (f64, f64)| {
+            (
+                LEFT + xs.fraction(px) * plot_w,
+                TOP + (1.0 - ys.fraction(py)) * plot_h,
+            )
+        };
+        for (a, b) in contour_segments(rows, x, y, level) {
+            let ((x0, y0), (x1, y1)) = (to_px(a), to_px(b));
+            let _ = writeln!(
+                out,
+                r##"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x1:.1}" y2="{y1:.1}" stroke="#c00" stroke-width="2" stroke-dasharray="6 4"/>"##
+            );
+        }
+        let _ = writeln!(
+            out,
+            r##"<text x="{:.1}" y="{:.1}" fill="#c00">dashed: f_hex + f_sq = {level}</text>"##,
+            LEFT,
+            TOP + plot_h + 48.0
+        );
+    }
     // Colour bar.
     let bx = WIDTH - RIGHT + 30.0;
     let steps = 50;
@@ -402,6 +432,83 @@ pub fn diagram_svg(rows: &[ResultRow], x: &str, y: &str, quantity: &str, title: 
     );
     svg::close(&mut out);
     out
+}
+
+/// The segments of the line where the ordered fraction `f_hex + f_sq` (seed means) equals
+/// `level`, by marching squares on the grid of distinct x and y values with linear
+/// interpolation along the cell edges; squares with a missing corner are skipped, and a
+/// saddle is resolved by the mean of its four corners. In data coordinates.
+pub fn contour_segments(
+    rows: &[ResultRow],
+    x: &str,
+    y: &str,
+    level: f64,
+) -> Vec<((f64, f64), (f64, f64))> {
+    let key = |v: f64| (v * 1e6).round() as i64;
+    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
+    for r in rows {
+        if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
+            cells.entry((key(xv), key(yv))).or_default().push(r);
+        }
+    }
+    let distinct = |f: &dyn Fn(&ResultRow) -> Option<f64>| {
+        let mut v: Vec<f64> = rows.iter().filter_map(f).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| key(*a) == key(*b));
+        v
+    };
+    let xv = distinct(&|r| r.get(x));
+    let yv = distinct(&|r| r.get(y));
+    let value = |i: usize, j: usize| {
+        cells
+            .get(&(key(xv[i]), key(yv[j])))
+            .map(|c| cell(c, "f_ordered").0)
+    };
+    let mut segments = Vec::new();
+    for i in 0..xv.len().saturating_sub(1) {
+        for j in 0..yv.len().saturating_sub(1) {
+            // Corners counter-clockwise from the lower left.
+            let corners = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            let Some(z) = corners
+                .iter()
+                .map(|&(a, b)| value(a, b))
+                .collect::<Option<Vec<f64>>>()
+            else {
+                continue;
+            };
+            let at = |k: usize| (xv[corners[k].0], yv[corners[k].1]);
+            // Where each edge k (corner k to k+1) crosses the level, if it does.
+            let crossing = |k: usize| {
+                let (a, b) = (k, (k + 1) % 4);
+                let above = |v: f64| v >= level;
+                if above(z[a]) == above(z[b]) {
+                    return None;
+                }
+                let t = (level - z[a]) / (z[b] - z[a]);
+                let (pa, pb) = (at(a), at(b));
+                Some((pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1)))
+            };
+            let points: Vec<(usize, (f64, f64))> =
+                (0..4).filter_map(|k| crossing(k).map(|p| (k, p))).collect();
+            match points.len() {
+                2 => segments.push((points[0].1, points[1].1)),
+                4 => {
+                    // Saddle: the centre's side decides which edges pair up.
+                    let centre_above = z.iter().sum::<f64>() / 4.0 >= level;
+                    let corner0_above = z[0] >= level;
+                    if centre_above == corner0_above {
+                        segments.push((points[0].1, points[1].1));
+                        segments.push((points[2].1, points[3].1));
+                    } else {
+                        segments.push((points[0].1, points[3].1));
+                        segments.push((points[1].1, points[2].1));
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    segments
 }
 
 /// A point's name without its seed: the rows of one state point.
@@ -689,7 +796,15 @@ pub fn figures(
             for q in &spec.quantities {
                 files.push(FigureFile {
                     name: format!("{q}.svg"),
-                    contents: diagram_svg(rows, &x, &y, q, &format!("{title}: {q}")).into_bytes(),
+                    contents: diagram_svg(
+                        rows,
+                        &x,
+                        &y,
+                        q,
+                        &format!("{title}: {q}"),
+                        spec.ordered_contour,
+                    )
+                    .into_bytes(),
                 });
             }
         }
@@ -778,6 +893,56 @@ mod tests {
         ] {
             assert_eq!(base64(input.as_bytes()), expected);
         }
+    }
+
+    #[test]
+    fn the_ordered_contour_of_a_linear_field_is_the_straight_line_where_it_crosses() {
+        // f_hex + f_sq = (P + A)/8 on a 3 × 3 grid: every segment of the level line lies on
+        // P + A = 8 × level (linear interpolation is exact for a linear field).
+        let row = |p: f64, a: f64| ResultRow {
+            index: 0,
+            point: format!("P={p}_A={a}"),
+            period: p,
+            amplitude: a,
+            gamma_b: 0.1,
+            disks: 250,
+            filling_fraction: 0.4165,
+            wet: false,
+            seed: 1,
+            fidelity: "quick".into(),
+            cycles: 10,
+            averaged_cycles: 5,
+            f_hex: (p + a) / 16.0,
+            f_hex_se: None,
+            f_sq: (p + a) / 16.0,
+            f_sq_se: None,
+            steps: 1,
+            wall_seconds: 0.0,
+            checksum: String::new(),
+        };
+        let mut rows = Vec::new();
+        for p in [0.0, 1.0, 2.0] {
+            for a in [0.0, 1.0, 2.0] {
+                rows.push(row(p, a));
+            }
+        }
+        for level in [0.1, 0.3, 0.45] {
+            let segments = contour_segments(&rows, "P", "A", level);
+            assert!(!segments.is_empty(), "level {level}");
+            for (s, e) in &segments {
+                for (p, a) in [s, e] {
+                    assert!(((p + a) / 8.0 - level).abs() < 1e-12, "{p}, {a} at {level}");
+                }
+            }
+        }
+        // Outside the field's range: no line.
+        assert!(contour_segments(&rows, "P", "A", 0.9).is_empty());
+        // A missing corner removes its squares only.
+        let partial: Vec<ResultRow> = rows
+            .into_iter()
+            .filter(|r| !(r.period == 2.0 && r.amplitude == 2.0))
+            .collect();
+        assert_eq!(contour_segments(&partial, "P", "A", 0.1).len(), 1);
     }
 
     #[test]

@@ -133,6 +133,10 @@ pub struct PlotSpec {
     /// Snapshot cycles (t/P) shown by a snapshot panel.
     #[serde(default)]
     pub cycles: Vec<u64>,
+    /// Diagrams: draw the dashed line where the ordered fraction `f_hex + f_sq` crosses this
+    /// value (the paper's region boundaries: 0.25 dry, 0.6 wet).
+    #[serde(default)]
+    pub ordered_contour: Option<f64>,
 }
 
 impl PlotSpec {
@@ -476,6 +480,7 @@ impl ResultRow {
             "capillary.wet" => f64::from(u8::from(self.wet)),
             "f_hex" => self.f_hex,
             "f_sq" => self.f_sq,
+            "f_ordered" => self.f_hex + self.f_sq,
             _ => return None,
         })
     }
