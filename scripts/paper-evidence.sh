@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The paper-fidelity evidence of reports/paper/README.md (100 cycles averaged over the last 80,
+# dt = t_c/50 unless a file varies it, three seeds), in the order the verdicts need it, then the
+# verdict tables under the three classification rules.
+#
+#   scripts/paper-evidence.sh [JOBS]
+#
+# Finished points are kept and interrupted ones continue from their checkpoints (every 10
+# cycles), so the script can be stopped (Ctrl-C, SIGTERM) and started again at any time. The
+# whole list is about 25 core-hours on the 2-core reference machine; each sweep prints its
+# estimate before it starts.
+set -uo pipefail
+jobs=${1:-$(nproc)}
+cd "$(dirname "$0")/.."
+if [ -z "${SWIRL:-}" ]; then
+    cargo build --release --quiet || exit 1
+    SWIRL=target/release/swirl
+fi
+out=reports/paper/paper
+sweeps="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum convergence
+        dry-disordered wet-long dry-snapshots"
+status=0
+for name in $sweeps; do
+    "$SWIRL" sweep "validation/paper/$name.toml" --fidelity paper --jobs "$jobs" \
+        --checkpoint-every 10 --out "$out/$name" || status=1
+    "$SWIRL" plot "$out/$name" || status=1
+done
+# Every finished point under the default rule and the earlier ±0.03 and ±0.07 rules (and the
+# five mixtures of their parts): reports/paper/paper/rules/{README.md,points.csv,states.csv}.
+dirs=()
+for name in $sweeps; do
+    [ -f "$out/$name/results.csv" ] && dirs+=("$out/$name")
+done
+"$SWIRL" sensitivity "${dirs[@]}" --cutoffs 1.2 --windows 0.03,0.07 --min-neighbors 3 \
+    --hexagonal-min-neighbors 3,6 --square-exactly-four false,true --out "$out/rules" || status=1
+exit $status
