@@ -1,5 +1,6 @@
-//! What is measured on a state: the q6 bond order and its classes, and the statistics of
-//! repeated measurements.
+//! What is measured on a state: the q6 bond order and its classes, the radial profile, and
+//! the statistics of repeated measurements.
 
 pub mod order;
+pub mod radial;
 pub mod statistics;

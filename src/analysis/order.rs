@@ -106,6 +106,22 @@ pub fn classify(q6: f64, neighbors: usize, rule: &Order) -> OrderClass {
     }
 }
 
+/// The rule in words: `hexagonal |q6 − 0.7408| ≤ 0.03 with ≥ 6 neighbours, square
+/// |q6 − 0.5863| ≤ 0.03 with exactly 4, neighbours within 1.2 σ, at least 3`.
+pub fn describe_rule(rule: &Order) -> String {
+    let hexagonal = rule.hexagonal_min_neighbors.max(rule.min_neighbors);
+    let square = if rule.square_exactly_four {
+        "exactly 4".to_string()
+    } else {
+        format!("≥ {}", rule.min_neighbors)
+    };
+    format!(
+        "hexagonal |q6 − {}| ≤ {} with ≥ {hexagonal} neighbours, square |q6 − {}| ≤ {} with \
+         {square}, neighbours within {} σ",
+        rule.hexagonal_q6, rule.window, rule.square_q6, rule.window, rule.cutoff
+    )
+}
+
 /// Reusable q6 analysis of a configuration.
 #[derive(Debug, Default, Clone)]
 pub struct OrderAnalysis {

@@ -337,6 +337,11 @@ struct AnalyzeArgs {
     /// Classification settings, e.g. `--set order.cutoff=1.3` (see `swirl config`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Print the radial profile in this many rings of equal width from the container's
+    /// centre to its wall (disks, area fraction, f_hex, f_sq, mean speed) instead of the
+    /// per-disk rows; needs the container in the comment line, as swirl writes it.
+    #[arg(long, value_name = "RINGS", value_parser = clap::value_parser!(u32).range(1..=1000))]
+    radial: Option<u32>,
 }
 
 /// `--cycles N`: a whole number of drive cycles, at least one.
@@ -543,15 +548,28 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
     let count =
         |c: swirl::analysis::order::OrderClass| orders.iter().filter(|o| o.class == c).count();
     use swirl::analysis::order::OrderClass::{Disordered, Hexagonal, Square};
-    let rule = format!(
-        "hexagonal |q6 − {}| ≤ {}, square |q6 − {}| ≤ {}, neighbours within {} σ, at least {}",
-        config.order.hexagonal_q6,
-        config.order.window,
-        config.order.square_q6,
-        config.order.window,
-        config.order.cutoff,
-        config.order.min_neighbors
-    );
+    let rule = swirl::analysis::order::describe_rule(&config.order);
+    let radial = match args.radial {
+        None => None,
+        Some(rings) => {
+            let (centre, radius) = snapshot.container.ok_or_else(|| {
+                format!(
+                    "{}: --radial needs the container's centre and radius in the comment line \
+                     (container_centre=\"x y\" container_radius=R, as swirl writes them)",
+                    args.file.display()
+                )
+            })?;
+            Some(swirl::analysis::radial::radial_profile(
+                &snapshot.positions,
+                snapshot.velocities.as_deref(),
+                &orders,
+                centre,
+                radius,
+                config.system.disk_diameter,
+                rings as usize,
+            ))
+        }
+    };
     // q6 is undefined for a disk without neighbours: null in JSON, empty in CSV.
     let q6 = |o: &swirl::analysis::order::DiskOrder| (o.neighbors > 0).then_some(o.q6);
     let stdout = std::io::stdout();
@@ -562,7 +580,7 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
             .enumerate()
             .map(|(i, o)| serde_json::json!({"id": i + 1, "q6": q6(o), "neighbors": o.neighbors, "class": o.class.name()}))
             .collect();
-        let doc = serde_json::json!({
+        let mut doc = serde_json::json!({
             "disks": n,
             "f_hex": f.hexagonal,
             "f_sq": f.square,
@@ -570,33 +588,70 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
             "rule": rule,
             "per_disk": rows,
         });
+        if let Some(rings) = &radial {
+            doc["radial"] = rings
+                .iter()
+                .map(|r| {
+                    serde_json::json!({
+                        "r_inner": r.r_inner, "r_outer": r.r_outer, "disks": r.disks,
+                        "area_fraction": r.area_fraction, "f_hex": r.f_hex, "f_sq": r.f_sq,
+                        "mean_speed": r.mean_speed,
+                    })
+                })
+                .collect();
+        }
         writeln!(
             out,
             "{}",
             serde_json::to_string_pretty(&doc).expect("rows serialise")
         )
     } else {
-        writeln!(
+        let head = writeln!(
             out,
-            "# {n} disks: f_hex = {:.4} ({} hexagonal), f_sq = {:.4} ({} square), {} disordered\n# {rule}\nid,q6,neighbors,class",
+            "# {n} disks: f_hex = {:.4} ({} hexagonal), f_sq = {:.4} ({} square), {} disordered\n# {rule}",
             f.hexagonal,
             count(Hexagonal),
             f.square,
             count(Square),
             count(Disordered)
-        )
-        .and_then(|_| {
-            orders.iter().enumerate().try_for_each(|(i, o)| {
+        );
+        if let Some(rings) = &radial {
+            head.and_then(|_| {
                 writeln!(
                     out,
-                    "{},{},{},{}",
-                    i + 1,
-                    q6(o).map_or(String::new(), |q| format!("{q:.8}")),
-                    o.neighbors,
-                    o.class.name()
+                    "r_inner,r_outer,disks,area_fraction,f_hex,f_sq,mean_speed"
                 )
             })
-        })
+            .and_then(|_| {
+                rings.iter().try_for_each(|r| {
+                    writeln!(
+                        out,
+                        "{:.4},{:.4},{},{:.4},{:.4},{:.4},{}",
+                        r.r_inner,
+                        r.r_outer,
+                        r.disks,
+                        r.area_fraction,
+                        r.f_hex,
+                        r.f_sq,
+                        r.mean_speed.map_or(String::new(), |v| format!("{v:.6}"))
+                    )
+                })
+            })
+        } else {
+            head.and_then(|_| writeln!(out, "id,q6,neighbors,class"))
+                .and_then(|_| {
+                    orders.iter().enumerate().try_for_each(|(i, o)| {
+                        writeln!(
+                            out,
+                            "{},{},{},{}",
+                            i + 1,
+                            q6(o).map_or(String::new(), |q| format!("{q:.8}")),
+                            o.neighbors,
+                            o.class.name()
+                        )
+                    })
+                })
+        }
     };
     result.map_err(|e| format!("writing the analysis: {e}"))
 }

@@ -12,6 +12,9 @@ pub struct SnapshotDisks {
     pub positions: Vec<Vec2>,
     pub velocities: Option<Vec<Vec2>>,
     pub spins: Option<Vec<f64>>,
+    /// The container's centre and radius, when the comment line gives both
+    /// (`container_centre="x y" container_radius=R`, as swirl writes them).
+    pub container: Option<(Vec2, f64)>,
 }
 
 /// An XYZ file that cannot be read, with the line at fault (1-based).
@@ -201,10 +204,12 @@ pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
         .as_ref()
         .is_some_and(|l| l.velocity.is_some() || (l.momenta.is_some() && l.masses.is_some()));
     let has_spin = layout.as_ref().is_some_and(|l| l.spin.is_some());
+    let container = container_of(comment);
     Ok(SnapshotDisks {
         positions,
         velocities: has_velocity.then_some(velocities),
         spins: has_spin.then_some(spins),
+        container,
     })
 }
 
@@ -289,6 +294,18 @@ fn parse_properties(spec: &str) -> Result<Vec<Property>, String> {
 }
 
 /// The value of `key=value` or `key="value with spaces"` in an extended XYZ comment line.
+/// `container_centre="x y"` and `container_radius=R` of a comment line, when both parse.
+fn container_of(comment: &str) -> Option<(Vec2, f64)> {
+    let centre = comment_value(comment, "container_centre")?;
+    let mut xy = centre.split_whitespace().map(str::parse::<f64>);
+    let (Some(Ok(x)), Some(Ok(y)), None) = (xy.next(), xy.next(), xy.next()) else {
+        return None;
+    };
+    let radius: f64 = comment_value(comment, "container_radius")?.parse().ok()?;
+    (x.is_finite() && y.is_finite() && radius.is_finite() && radius > 0.0)
+        .then_some((Vec2::new(x, y), radius))
+}
+
 fn comment_value(comment: &str, key: &str) -> Option<String> {
     let mut rest = comment.trim();
     while !rest.is_empty() {

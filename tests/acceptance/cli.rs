@@ -80,6 +80,46 @@ fn run_writes_summary_series_snapshots_and_config() {
     assert_eq!(rows.len(), 250);
     let hex = rows.iter().filter(|r| r["class"] == "hexagonal").count();
     assert_eq!(doc["f_hex"].as_f64().unwrap(), hex as f64 / 250.0);
+    // The radial profile: every disk in one of the rings, the order fractions per ring
+    // adding up to the whole snapshot's.
+    let snapshot = out.join("snapshot-cycle-0002.xyz");
+    let radial = swirl(&[
+        "analyze",
+        "--radial",
+        "5",
+        "--json",
+        snapshot.to_str().unwrap(),
+    ]);
+    assert!(
+        radial.status.success(),
+        "{}",
+        String::from_utf8_lossy(&radial.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&radial.stdout).unwrap();
+    let rings = doc["radial"].as_array().unwrap();
+    assert_eq!(rings.len(), 5);
+    let disks: u64 = rings.iter().map(|r| r["disks"].as_u64().unwrap()).sum();
+    assert_eq!(disks, 250);
+    let hex_in_rings: f64 = rings
+        .iter()
+        .map(|r| r["f_hex"].as_f64().unwrap() * r["disks"].as_f64().unwrap())
+        .sum();
+    assert!((hex_in_rings - hex as f64).abs() < 1e-9);
+    assert!(rings
+        .iter()
+        .all(|r| r["mean_speed"].is_number() || r["disks"] == 0));
+    let text = swirl(&["analyze", "--radial", "5", snapshot.to_str().unwrap()]);
+    // Two comment lines, the header and one row per ring.
+    assert_eq!(
+        String::from_utf8_lossy(&text.stdout).lines().count(),
+        2 + 1 + 5
+    );
+    // A plain XYZ file has no container: a clear error.
+    let plain = out.join("plain.xyz");
+    std::fs::write(&plain, "2\nplain\nX 0 0\nX 1 0\n").unwrap();
+    let refused = swirl(&["analyze", "--radial", "3", plain.to_str().unwrap()]);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("container"));
     let _ = std::fs::remove_dir_all(out);
     let _ = std::fs::remove_dir_all(again);
 }
