@@ -3,6 +3,7 @@
 //! call this code.
 
 use crate::config::{Config, NormalLaw};
+use crate::engine::contact::HertzScale;
 use crate::engine::state::{Disks, World};
 use crate::engine::step::Stepper;
 use crate::Vec2;
@@ -65,12 +66,22 @@ impl ImpactSetup {
             Target::Disk => &self.config.particle,
             Target::Wall => &self.config.wall,
         };
+        // The reference writes the Hertz factor as sqrt(δ/ℓ): ℓ = d for the paper's reading,
+        // ℓ = 1/R_eff for sqrt(δ R_eff) (R_eff = σ/4 for equal disks, σ/2 at the wall).
+        let sigma = self.config.system.disk_diameter;
+        let diameter = match self.config.contact.hertz_scale {
+            HertzScale::Diameter => sigma,
+            HertzScale::EffectiveRadius => match self.target {
+                Target::Disk => 4.0 / sigma,
+                Target::Wall => 2.0 / sigma,
+            },
+        };
         super::reference::NormalContact {
             law: self.config.contact.normal_law,
             stiffness: params.normal_stiffness,
             damping: params.normal_damping,
             effective_mass: self.effective_mass(),
-            diameter: self.config.system.disk_diameter,
+            diameter,
             clamped: self.config.contact.clamp_normal,
             attraction: 0.0,
         }

@@ -64,6 +64,7 @@ pub const CASE_FILES: &[(&str, &str)] = case_files!(
     "11-determinism",
     "12-golden",
     "13-classifier",
+    "14-readings",
 );
 
 impl CaseSpec {

@@ -19,6 +19,11 @@ fn case_08_q6() {
 }
 
 #[test]
+fn case_14_readings() {
+    cases::readings().assert_passed();
+}
+
+#[test]
 fn case_13_classifier() {
     cases::classifier().assert_passed();
 }

@@ -49,6 +49,7 @@ pub mod golden;
 pub mod integrator;
 pub mod neighbours;
 pub mod q6;
+pub mod readings;
 
 /// Case 6: Coulomb friction.
 pub fn friction() -> CaseReport {
@@ -106,6 +107,13 @@ pub fn classifier() -> CaseReport {
     r
 }
 
+/// Case 14: the alternative reading of the Hertz factor.
+pub fn readings() -> CaseReport {
+    let mut r = CaseReport::new("14-readings");
+    readings::run(&mut r);
+    r
+}
+
 /// Every case, in the order of the report.
 pub fn all() -> Vec<fn() -> CaseReport> {
     vec![
@@ -122,5 +130,6 @@ pub fn all() -> Vec<fn() -> CaseReport> {
         determinism,
         golden,
         classifier,
+        readings,
     ]
 }
