@@ -511,6 +511,56 @@ pub fn contour_segments(
     segments
 }
 
+/// Point names without the `key=value` parts they all share, so that side by side they show
+/// what differs (`A=9.5_P=55_wet=true`, `A=9.5_P=95_wet=true` → `P=55`, `P=95`); a name
+/// left empty keeps its full form, and one name is kept whole.
+pub fn distinguishing_labels(names: &[&str]) -> Vec<String> {
+    // Split at the `_` before each `key=`: keys may hold `_` (`gamma_b`), values do not.
+    let parts = |name: &str| -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        let mut prefix = String::new();
+        for piece in name.split('_') {
+            if piece.contains('=') {
+                out.push(format!("{prefix}{piece}"));
+                prefix.clear();
+            } else {
+                prefix.push_str(piece);
+                prefix.push('_');
+            }
+        }
+        if !prefix.is_empty() {
+            out.push(prefix.trim_end_matches('_').to_owned());
+        }
+        out
+    };
+    // A string value is written `key=-value-` in point names; show it as `key=value`.
+    let clean = |part: &str| -> String {
+        match part.split_once('=') {
+            Some((k, v)) if v.len() > 2 && v.starts_with('-') && v.ends_with('-') => {
+                format!("{k}={}", &v[1..v.len() - 1])
+            }
+            _ => part.to_owned(),
+        }
+    };
+    let split: Vec<Vec<String>> = names.iter().map(|n| parts(n)).collect();
+    if names.len() < 2 {
+        return names.iter().map(|n| n.to_string()).collect();
+    }
+    let shared = |p: &String| split.iter().all(|s| s.contains(p));
+    split
+        .iter()
+        .zip(names)
+        .map(|(s, name)| {
+            let own: Vec<String> = s.iter().filter(|p| !shared(p)).map(|p| clean(p)).collect();
+            if own.is_empty() {
+                name.to_string()
+            } else {
+                own.join(" ")
+            }
+        })
+        .collect()
+}
+
 /// A point's name without its seed: the rows of one state point.
 pub fn state_point(row: &ResultRow) -> String {
     match row.point.rfind("_seed=") {
@@ -641,13 +691,14 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
             ly + 4.0
         );
     }
-    for (i, s) in hex.iter().enumerate() {
+    let names: Vec<&str> = hex.iter().map(|s| s.point.as_str()).collect();
+    for (i, label) in distinguishing_labels(&names).iter().enumerate() {
         let _ = writeln!(
             out,
             r#"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="10">{}</text>"#,
             px(i as f64),
             TOP + plot_h + 17.0,
-            escape(&s.point)
+            escape(label)
         );
     }
     let _ = writeln!(
@@ -893,6 +944,26 @@ mod tests {
         ] {
             assert_eq!(base64(input.as_bytes()), expected);
         }
+    }
+
+    #[test]
+    fn side_by_side_labels_drop_what_every_point_shares() {
+        let names = [
+            "A=9.5_P=55_capillary.friction_load=-total-_gamma_b=0.1_wet=true",
+            "A=9.5_P=55_contact.hertz_scale=-effective-radius-_gamma_b=0.1_wet=true",
+        ];
+        assert_eq!(
+            distinguishing_labels(&names),
+            [
+                "capillary.friction_load=total",
+                "contact.hertz_scale=effective-radius"
+            ]
+        );
+        assert_eq!(
+            distinguishing_labels(&["A=6_P=80_gamma_b=0.1", "A=7_P=120_gamma_b=0.1"]),
+            ["A=6 P=80", "A=7 P=120"]
+        );
+        assert_eq!(distinguishing_labels(&["P=80"]), ["P=80"]);
     }
 
     #[test]
