@@ -5,6 +5,7 @@
 use crate::analysis::order::{classify, OrderAnalysis, OrderClass};
 use crate::analysis::statistics::{mean, sample_sd, standard_error};
 use crate::config::Order;
+use crate::study::plot::state_point;
 use crate::study::ResultRow;
 use crate::Vec2;
 use std::collections::BTreeMap;
@@ -451,21 +452,13 @@ fn optional(v: Option<f64>) -> String {
     v.map_or(String::new(), |v| v.to_string())
 }
 
-/// A state point's name without its seed: `A=9.5_P=55_seed=2` → `A=9.5_P=55`.
-pub fn state_of(point: &str) -> &str {
-    match point.rfind("seed=") {
-        Some(at) => point[..at].trim_end_matches('_'),
-        None => point,
-    }
-}
-
 /// The points pooled over seeds, under every classifier: mean, sample standard deviation
 /// of the seeds, and the mean of the runs' block errors beside it. Markdown and CSV.
 pub fn states(points: &[PointFractions], classifiers: &[Classifier]) -> (String, String) {
     let mut groups: BTreeMap<(String, String), Vec<&PointFractions>> = BTreeMap::new();
     for p in points {
         groups
-            .entry((p.sweep.clone(), state_of(&p.row.point).to_owned()))
+            .entry((p.sweep.clone(), state_point(&p.row)))
             .or_default()
             .push(p);
     }

@@ -28,7 +28,7 @@ impl PeriodicPacking {
     }
 
     /// The minimum-image separation `b − a`.
-    fn separation(&self, a: Vec2, b: Vec2) -> Vec2 {
+    pub fn separation(&self, a: Vec2, b: Vec2) -> Vec2 {
         let mut d = b - a;
         d.x -= self.size.x * (d.x / self.size.x).round();
         d.y -= self.size.y * (d.y / self.size.y).round();

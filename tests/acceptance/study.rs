@@ -229,7 +229,7 @@ fn sensitivity_reclassifies_the_kept_frames() {
     let states = std::fs::read_to_string(report.join("states.csv")).unwrap();
     let state_names: std::collections::BTreeSet<String> = results
         .iter()
-        .map(|r| swirl::study::sensitivity::state_of(&r.point).to_owned())
+        .map(swirl::study::plot::state_point)
         .collect();
     assert_eq!(
         states.lines().count(),

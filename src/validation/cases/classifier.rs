@@ -8,7 +8,6 @@ use super::super::CaseReport;
 use crate::analysis::order::{classify, DiskOrder, OrderAnalysis, OrderClass};
 use crate::config::{Config, Order};
 use crate::protocol::init::random_positions;
-use crate::Vec2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write as _;
@@ -310,9 +309,7 @@ pub fn contact_value(packings: &[PeriodicPacking], bins: usize, dr: f64) -> f64 
         density = n as f64 / (p.size.x * p.size.y);
         for i in 0..n {
             for j in i + 1..n {
-                let mut d: Vec2 = p.positions[j] - p.positions[i];
-                d.x -= p.size.x * (d.x / p.size.x).round();
-                d.y -= p.size.y * (d.y / p.size.y).round();
+                let d = p.separation(p.positions[i], p.positions[j]);
                 let bin = ((d.norm() - 1.0) / dr).floor();
                 if bin >= 0.0 && (bin as usize) < bins {
                     counts[bin as usize] += 1;
@@ -338,9 +335,7 @@ pub fn overlap_counts(packing: &PeriodicPacking) -> Vec<usize> {
     for i in 0..n {
         for j in i + 1..n {
             let d = 0.5 * (packing.diameters[i] + packing.diameters[j]);
-            let mut r: Vec2 = packing.positions[j] - packing.positions[i];
-            r.x -= packing.size.x * (r.x / packing.size.x).round();
-            r.y -= packing.size.y * (r.y / packing.size.y).round();
+            let r = packing.separation(packing.positions[i], packing.positions[j]);
             if r.norm() < d {
                 overlaps[i] += 1;
                 overlaps[j] += 1;
