@@ -21,9 +21,11 @@ sweeps="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum co
         dry-disordered wet-long dry-snapshots"
 status=0
 for name in $sweeps; do
+    # Each sweep's output is appended to its folder's run.log, which is committed with it.
+    mkdir -p "$out/$name"
     "$SWIRL" sweep "validation/paper/$name.toml" --fidelity paper --jobs "$jobs" \
-        --checkpoint-every 10 --out "$out/$name" || status=1
-    "$SWIRL" plot "$out/$name" || status=1
+        --checkpoint-every 10 --out "$out/$name" 2>&1 | tee -a "$out/$name/run.log" || status=1
+    "$SWIRL" plot "$out/$name" 2>&1 | tee -a "$out/$name/run.log" || status=1
 done
 # Every finished point under the default rule and the earlier ±0.03 and ±0.07 rules (and the
 # five mixtures of their parts): reports/paper/paper/rules/{README.md,points.csv,states.csv}.

@@ -147,7 +147,10 @@ pub struct Numerics {
     /// (`reports/performance.md`).
     pub skin: f64,
     /// A run stops as unhealthy when a pair or wall overlap exceeds this fraction of the
-    /// contact's diameter (also on a non-finite value or a disk outside the container).
+    /// contact's diameter: the contacts are too soft for the drive. The default,
+    /// `(2 − √3)/2 ≈ 0.134`, is where pair-additive contacts stop describing disks
+    /// (`protocol::health::PAIR_ADDITIVE_OVERLAP`). A run also stops on an overlap its time
+    /// step does not resolve, a non-finite value or a disk outside the container.
     pub max_overlap: f64,
     /// Accept an explicit `time_step` above `t_c/10` (otherwise an error).
     pub allow_large_time_step: bool,
@@ -295,7 +298,7 @@ impl Default for Numerics {
             time_step: None,
             steps_per_contact: 50.0,
             skin: 0.05,
-            max_overlap: 0.05,
+            max_overlap: crate::protocol::health::PAIR_ADDITIVE_OVERLAP,
             allow_large_time_step: false,
         }
     }

@@ -8,7 +8,7 @@ use crate::engine::checksum::state_checksum;
 use crate::engine::state::{Disks, World};
 use crate::engine::stats::{StepEvents, StepStats};
 use crate::engine::step::Stepper;
-use crate::protocol::health::HealthProblem;
+use crate::protocol::health::{HealthLimits, HealthProblem};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -351,7 +351,14 @@ pub fn run(
     );
     let mut analysis = OrderAnalysis::default();
     let mut last_good = world.clone();
-    let max_overlap = config.numerics.max_overlap;
+    let limits = {
+        let smallest = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+        HealthLimits::new(
+            &config,
+            smallest(&world.disks.diameter),
+            smallest(&world.disks.mass),
+        )
+    };
 
     let progress_every = (spc / 200).max(1);
     let start_step = world.step;
@@ -382,9 +389,7 @@ pub fn run(
         let target = next_sample.min(next_progress).min(total);
         while world.step < target {
             stepper.step(&mut world);
-            if let Some(problem) =
-                crate::protocol::health::check(&world, &stepper.stats, max_overlap)
-            {
+            if let Some(problem) = crate::protocol::health::check(&world, &stepper.stats, &limits) {
                 return Ok(RunOutcome::Unhealthy {
                     problem,
                     last_good: Box::new(last_good),

@@ -5,14 +5,17 @@
 //! same configuration means it is finished and kept; one whose configuration differs only in
 //! `[order]` is reclassified from its kept `frames.txt` (the trajectory does not depend on
 //! the classifier); otherwise it continues from its checkpoint when that was written for the
-//! same configuration, and starts from its random placement when not.
+//! same configuration, and starts from its random placement when not. A summary or
+//! checkpoint written under another `numerics.max_overlap` counts as this configuration's
+//! when its largest overlaps pass this configuration's health limits: the limit decides only
+//! whether a run stops, and that run did not.
 
 use crate::config::Config;
 use crate::io::atomic::write_atomic;
 use crate::protocol::checkpoint;
 use crate::protocol::run::RunSummary;
 use crate::protocol::run_folder::{describe_config, random_start, run_in_folder};
-use crate::study::{particle_steps, reclassify};
+use crate::study::{particle_steps, passed_health_of, reclassify, same_dynamics};
 use std::fs;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -52,6 +55,22 @@ pub fn run_point(
             if summary.config == *config {
                 return Ok((PointOutcome::Kept, summary));
             }
+            if summary.config.order == config.order
+                && same_dynamics(&summary.config, config)
+                && passed_health_of(config, &summary.extremes)
+            {
+                let kept = RunSummary {
+                    config: config.clone(),
+                    ..summary
+                };
+                let json = serde_json::to_string_pretty(&kept).expect("summary serialises");
+                write_atomic(&dir.join("config.toml"), describe_config(config).as_bytes())
+                    .and_then(|()| {
+                        write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())
+                    })
+                    .map_err(|e| format!("{}: {e}", dir.display()))?;
+                return Ok((PointOutcome::Kept, kept));
+            }
             let frames = fs::read_to_string(dir.join("frames.txt")).unwrap_or_default();
             if let Some(new) = reclassify(&summary, config, &frames) {
                 let json = serde_json::to_string_pretty(&new).expect("summary serialises");
@@ -67,7 +86,15 @@ pub fn run_point(
     let resumed = fs::read(dir.join(checkpoint::FILE_NAME))
         .ok()
         .and_then(|b| checkpoint::decode(&b).ok())
-        .filter(|p| p.config == *config);
+        .filter(|p| {
+            p.config.order == config.order
+                && same_dynamics(&p.config, config)
+                && passed_health_of(config, &p.extremes)
+        })
+        .map(|mut p| {
+            p.config = config.clone();
+            p
+        });
     let progress = match resumed {
         Some(p) => p,
         None => random_start(config)?,
@@ -128,6 +155,39 @@ mod tests {
         let (third, re) = run_point(&config, &dir, None, &stop, "again").unwrap();
         assert_eq!(third, PointOutcome::Reclassified);
         assert_eq!(re.checksum, ran.checksum, "the trajectory is not rerun");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_point_run_under_another_overlap_limit_is_kept_only_if_it_passed_this_one() {
+        let dir = std::env::temp_dir().join(format!("swirl-point-limit-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        let mut config = Config::default();
+        // Violent enough for wall and pair contacts within one cycle.
+        config.system.disks = 100;
+        config.protocol.cycles = 1;
+        config.drive.period = 5.0;
+        config.drive.amplitude = 3.0;
+        config.numerics.max_overlap = 0.05;
+        let stop = AtomicBool::new(false);
+        let (_, ran) = run_point(&config, &dir, None, &stop, "again").unwrap();
+        let deepest = ran
+            .extremes
+            .max_pair_overlap
+            .max(ran.extremes.max_wall_overlap);
+        assert!(deepest > 0.0, "the test needs contacts");
+        // A larger limit, and a smaller one the run still passed: the same run.
+        for limit in [0.134, 1.001 * deepest] {
+            config.numerics.max_overlap = limit;
+            let (outcome, kept) = run_point(&config, &dir, None, &stop, "again").unwrap();
+            assert_eq!(outcome, PointOutcome::Kept, "limit {limit}");
+            assert_eq!(kept.checksum, ran.checksum);
+            assert_eq!(kept.config, config, "the summary now names the new limit");
+        }
+        // A limit the run went beyond: it would have stopped, so it runs again (and stops).
+        config.numerics.max_overlap = 0.999 * deepest;
+        let again = run_point(&config, &dir, None, &stop, "again");
+        assert!(again.is_err(), "{:?}", again.map(|r| (r.0, r.1.extremes)));
         let _ = fs::remove_dir_all(&dir);
     }
 

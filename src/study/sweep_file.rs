@@ -618,12 +618,22 @@ pub fn merge_rows(sources: Vec<(String, Vec<ResultRow>)>) -> Result<Vec<ResultRo
     Ok(by_index.into_values().map(|(_, r)| r).collect())
 }
 
-/// Whether two configurations differ at most in the classification (`[order]`), which never
-/// acts on the dynamics.
+/// Whether two configurations differ at most in the classification (`[order]`) and the
+/// overlap limit of the health check (`numerics.max_overlap`), neither of which acts on the
+/// dynamics. A run of one stands for a run of the other only where it also passed the
+/// other's health limits ([`passed_health_of`]).
 pub fn same_dynamics(a: &Config, b: &Config) -> bool {
     let mut a = a.clone();
     a.order = b.order.clone();
+    a.numerics.max_overlap = b.numerics.max_overlap;
     a == *b
+}
+
+/// Whether a run whose largest overlaps were those of `extremes` passed every step of the
+/// health check of `config`, so that it would have run the same to its end under `config`.
+pub fn passed_health_of(config: &Config, extremes: &crate::protocol::run::Extremes) -> bool {
+    crate::protocol::health::HealthLimits::of_config(config)
+        .admit(extremes.max_pair_overlap, extremes.max_wall_overlap)
 }
 
 /// A finished point's summary for the classification of `config`, from the frames its run
@@ -633,7 +643,7 @@ pub fn same_dynamics(a: &Config, b: &Config) -> bool {
 pub fn reclassify(summary: &RunSummary, config: &Config, frames_text: &str) -> Option<RunSummary> {
     use crate::analysis::order::{fractions, OrderAnalysis};
     use crate::protocol::run::Estimate;
-    if !same_dynamics(&summary.config, config) {
+    if !same_dynamics(&summary.config, config) || !passed_health_of(config, &summary.extremes) {
         return None;
     }
     let per_cycle = config.protocol.samples_per_cycle as usize;

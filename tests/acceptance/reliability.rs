@@ -586,26 +586,41 @@ fn sigkill_at_random_moments_loses_nothing() {
     }
 }
 
+/// The step at which a run stopped, from its error message.
+fn stopped_at(err: &str) -> u64 {
+    let rest = err
+        .split("stopped at step ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("{err}"));
+    rest.split_whitespace().next().unwrap().parse().unwrap()
+}
+
 #[test]
 fn a_blow_up_stops_the_run_with_step_disk_and_cause_and_keeps_the_last_good_state() {
-    for (sets, words) in [
-        // Soft contacts under violent driving: overlaps beyond 5 % of a diameter.
+    for (sets, words, within) in [
+        // Soft contacts under violent driving: resolved, but overlaps beyond the
+        // pair-additive limit (2 − √3)/2 of a diameter; the message gives the approach speed
+        // the law needs for it.
         (
             vec![
                 "P=10",
                 "particle.normal_stiffness=2000",
                 "wall.normal_stiffness=2000",
             ],
-            "overlap",
+            vec!["numerics.max_overlap", "too soft", "head-on approach at"],
+            u64::MAX,
         ),
-        // A time step far above t_c/10, allowed on purpose: the integration explodes.
+        // A time step far above t_c/10, allowed on purpose: the first contacts are not
+        // resolved (ω·dt beyond 2/√6), so the run stops at once, long before any value is
+        // infinite (the first wall contact comes at step 2 of seed 1).
         (
             vec![
                 "P=10",
                 "numerics.time_step=0.004",
                 "numerics.allow_large_time_step=true",
             ],
-            "disk",
+            vec!["ω·dt", "blowing up", "time step is too large"],
+            10,
         ),
     ] {
         let dir = scratch("blowup");
@@ -624,10 +639,11 @@ fn a_blow_up_stops_the_run_with_step_disk_and_cause_and_keeps_the_last_good_stat
         let err = stderr(&o);
         assert!(!o.status.success(), "{sets:?} ran to the end");
         assert!(!err.contains("panicked"), "{err}");
-        assert!(
-            err.contains("step ") && err.contains("disk ") && err.contains(words),
-            "{err}"
-        );
+        assert!(err.contains("disk "), "{err}");
+        for w in &words {
+            assert!(err.contains(w), "{sets:?}: no `{w}` in: {err}");
+        }
+        assert!(stopped_at(&err) <= within, "{err}");
         assert!(
             err.contains("time step") || err.contains("stiffness"),
             "no cause: {err}"
@@ -635,6 +651,32 @@ fn a_blow_up_stops_the_run_with_step_disk_and_cause_and_keeps_the_last_good_stat
         let last = std::fs::read_to_string(dir.join("last-good-state.xyz")).unwrap();
         assert_eq!(xyz::read_frame(&last).unwrap().positions.len(), 250);
     }
+}
+
+#[test]
+fn a_violent_but_resolved_drive_runs_past_overlaps_of_five_per_cent() {
+    // A = 7, P = 5 (the container at 8.8 disk diameters per time unit): the Hertz law
+    // presses disks 5.8 % of a diameter deep, which the earlier fixed limit of 5 % stopped
+    // at step 215 410. Resolved (ω·dt ≈ 0.04) and below the pair-additive limit, it runs.
+    let dir = scratch("violent");
+    let o = swirl(&[
+        "run",
+        "--set",
+        "P=5",
+        "--cycles",
+        "3",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let deepest = summary["extremes"]["max_pair_overlap"].as_f64().unwrap();
+    assert!(
+        deepest > 0.05,
+        "the drive no longer tests the limit: {deepest}"
+    );
 }
 
 #[test]
