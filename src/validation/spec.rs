@@ -65,6 +65,7 @@ pub const CASE_FILES: &[(&str, &str)] = case_files!(
     "12-golden",
     "13-classifier",
     "14-readings",
+    "15-normal-modes",
 );
 
 impl CaseSpec {

@@ -37,3 +37,8 @@ fn case_09_integrator() {
 fn case_10_neighbours() {
     cases::neighbours().assert_passed();
 }
+
+#[test]
+fn case_15_normal_modes() {
+    cases::normal_modes().assert_passed();
+}

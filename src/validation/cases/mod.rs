@@ -47,6 +47,7 @@ pub mod classifier;
 pub mod friction;
 pub mod golden;
 pub mod integrator;
+pub mod modes;
 pub mod neighbours;
 pub mod q6;
 pub mod readings;
@@ -114,6 +115,13 @@ pub fn readings() -> CaseReport {
     r
 }
 
+/// Case 15: normal modes of a prestressed frictional packing.
+pub fn normal_modes() -> CaseReport {
+    let mut r = CaseReport::new("15-normal-modes");
+    modes::run(&mut r);
+    r
+}
+
 /// Every case, in the order of the report.
 pub fn all() -> Vec<fn() -> CaseReport> {
     vec![
@@ -131,5 +139,6 @@ pub fn all() -> Vec<fn() -> CaseReport> {
         golden,
         classifier,
         readings,
+        normal_modes,
     ]
 }
