@@ -42,3 +42,15 @@ fn case_10_neighbours() {
 fn case_15_normal_modes() {
     cases::normal_modes().assert_passed();
 }
+
+/// Case 12's mutation table: a change of 1e-4 relative in k_n, μ, γ_n, C, r_crit or γ_b
+/// moves at least one golden snapshot (here, not in `validation_golden`, which CI also runs
+/// in a debug build: 42 golden runs are for the release build).
+#[test]
+fn case_12_golden_mutations() {
+    let report = cases::golden_mutations();
+    for note in &report.notes {
+        println!("{note}");
+    }
+    report.assert_passed();
+}

@@ -6,13 +6,13 @@ use swirl::validation::cases;
 use swirl::validation::cases::golden::{golden_runs, golden_summary};
 
 fn golden(name: &str) {
-    let (_, config, steps) = golden_runs()
+    let run = golden_runs()
         .into_iter()
-        .find(|(n, _, _)| *n == name)
+        .find(|r| r.name == name)
         .expect("a golden run of that name");
     insta::assert_json_snapshot!(
         format!("golden_{}", name.replace('-', "_")),
-        golden_summary(&config, steps)
+        golden_summary(&run, &run.config)
     );
 }
 
@@ -29,6 +29,21 @@ fn golden_wet_250() {
 #[test]
 fn golden_small_wet_7() {
     golden("small-wet-7");
+}
+
+#[test]
+fn golden_dry_cluster() {
+    golden("dry-cluster");
+}
+
+#[test]
+fn golden_wet_cluster() {
+    golden("wet-cluster");
+}
+
+#[test]
+fn golden_wet_cluster_shaken() {
+    golden("wet-cluster-shaken");
 }
 
 #[test]

@@ -94,6 +94,13 @@ pub fn determinism() -> CaseReport {
     r
 }
 
+/// Case 12, its second half alone: every planted change of 1e-4 moves some golden.
+pub fn golden_mutations() -> CaseReport {
+    let mut r = CaseReport::new("12-golden");
+    golden::golden_mutations(&mut r);
+    r
+}
+
 /// Case 12: golden swirling runs against the committed snapshots.
 pub fn golden() -> CaseReport {
     let mut r = CaseReport::new("12-golden");
