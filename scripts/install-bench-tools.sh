@@ -3,7 +3,8 @@
 # asked for (all three by default):
 #   valgrind  - instruction-count benches (iai-callgrind), with iai-callgrind-runner, the
 #               runner binary matching the iai-callgrind crate version
-#   lammps    - the peer engine of benches/lammps/compare.sh
+#   lammps    - the peer engine of benches/lammps/compare.sh and of the physics cross-check
+#               (tests/acceptance/lammps.rs, swirl cross-check)
 # Usage: scripts/install-bench-tools.sh [valgrind] [lammps]   (uses sudo when not root)
 set -euo pipefail
 want=("$@")

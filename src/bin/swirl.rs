@@ -101,6 +101,26 @@ enum Command {
         after_help = "Examples:\n  swirl sensitivity reports/paper/quick/dry-diagram --windows 0.03,0.05,0.07"
     )]
     Sensitivity(SensitivityArgs),
+    /// Run the physics cross-check against LAMMPS (two-body impacts and swirled state
+    /// points in both engines) and write its report. Needs `lmp`.
+    #[command(
+        name = "cross-check",
+        after_help = "Examples:\n  swirl cross-check --out reports/lammps          # both tables (about 20 core-minutes)\n  swirl cross-check --impacts-only --out /tmp/lammps"
+    )]
+    CrossCheck(CrossCheckArgs),
+}
+
+#[derive(Args)]
+struct CrossCheckArgs {
+    /// Report directory (created if needed).
+    #[arg(short, long, default_value = "reports/lammps")]
+    out: PathBuf,
+    /// Only the two-body impacts (seconds), not the state points.
+    #[arg(long)]
+    impacts_only: bool,
+    /// Seeds of every state point.
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    seeds: Vec<u64>,
 }
 
 #[derive(Args)]
@@ -386,6 +406,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => merge(args),
         Command::Plot(args) => plot(args),
         Command::Sensitivity(args) => sensitivity(args),
+        Command::CrossCheck(args) => cross_check(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -800,4 +821,47 @@ fn print_report(json: bool, report: &impl serde::Serialize, table: String) {
     } else {
         print!("{table}");
     }
+}
+
+fn cross_check(args: CrossCheckArgs) -> Result<(), String> {
+    use swirl::validation::lammps::{
+        compare_state_points, cross_check, lammps_available, report_markdown, StatePointProtocol,
+    };
+    if !lammps_available() {
+        return Err("LAMMPS (lmp) is not installed: scripts/install-bench-tools.sh lammps".into());
+    }
+    let work = std::env::temp_dir().join(format!("swirl-cross-check-{}", std::process::id()));
+    eprintln!("two-body impacts in both engines …");
+    let checks = cross_check(&work.join("impacts"))?;
+    let protocol = StatePointProtocol {
+        cycles: 10,
+        averaged_after: 5,
+        samples_per_cycle: 20,
+    };
+    let points = if args.impacts_only {
+        None
+    } else {
+        eprintln!(
+            "state points in both engines ({} seeds, two runs at a time) …",
+            args.seeds.len()
+        );
+        Some(compare_state_points(
+            &args.seeds,
+            &protocol,
+            &work.join("points"),
+        )?)
+    };
+    let text = report_markdown(
+        &checks,
+        points
+            .as_deref()
+            .map(|p| (p, &protocol, args.seeds.as_slice())),
+    );
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let path = args.out.join("README.md");
+    swirl::io::atomic::write_atomic(&path, text.as_bytes())
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let _ = std::fs::remove_dir_all(&work);
+    println!("wrote {}", path.display());
+    Ok(())
 }

@@ -74,6 +74,38 @@ pub fn decode(bytes: &[u8]) -> Result<RunProgress, String> {
             "checkpoint is inconsistent (disk count differs from its configuration)".into(),
         );
     }
+    // Every per-disk array as long as the disk count, every pair of disks that exist in
+    // key order, and the Verlet reference (when kept) one position per disk: otherwise the
+    // continuation would index past an array.
+    let d = &progress.world.disks;
+    let n = d.len();
+    let lengths = [
+        d.velocity.len(),
+        d.spin.len(),
+        d.angle.len(),
+        d.force.len(),
+        d.torque.len(),
+        d.diameter.len(),
+        d.mass.len(),
+        d.wall_shear.len(),
+    ];
+    if lengths.iter().any(|&l| l != n)
+        || !(progress.verlet_reference.is_empty() || progress.verlet_reference.len() == n)
+    {
+        return Err("checkpoint is inconsistent (its per-disk arrays differ in length)".into());
+    }
+    let entries = &progress.world.pairs.entries;
+    if entries.iter().any(|e| e.lo >= e.hi || e.hi as usize >= n)
+        || entries
+            .windows(2)
+            .any(|w| (w[0].lo, w[0].hi) >= (w[1].lo, w[1].hi))
+    {
+        return Err(
+            "checkpoint is inconsistent (its pair histories name disks that do not exist, or \
+             are out of order)"
+                .into(),
+        );
+    }
     // The configuration is the one source of truth: the world's container (radius,
     // amplitude, period) and time step must be what it builds.
     if progress.world.container != progress.config.container()

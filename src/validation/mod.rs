@@ -11,6 +11,7 @@ pub mod cases;
 pub mod collide;
 pub mod fit;
 pub mod impact;
+pub mod lammps;
 pub mod modes;
 pub mod packings;
 pub mod plot;

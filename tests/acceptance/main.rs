@@ -10,6 +10,7 @@ mod cli;
 mod config;
 mod contact_laws;
 mod engine;
+mod lammps;
 mod neighbors;
 mod order;
 mod pair_pass;

@@ -196,11 +196,93 @@ fn no_panic<T>(f: impl FnOnce() -> T + std::panic::UnwindSafe) -> bool {
     std::panic::catch_unwind(f).is_ok()
 }
 
-/// Number of generated inputs per fuzz test (reports/reliability.md adds them up).
-const FUZZ_CASES: u32 = 3000;
+/// Number of generated inputs per fuzz test (reports/reliability.md adds them up): 3000, or
+/// `SWIRL_FUZZ_CASES` (scripts/reliability-at-scale.sh runs 20 000 of each).
+fn fuzz_cases() -> u32 {
+    std::env::var("SWIRL_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3000)
+}
+
+fn valid_sweep_text() -> String {
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/tiny-sweep.toml"
+    ))
+    .unwrap()
+}
+
+/// A checkpoint of a short run: its header line and its JSON body.
+fn valid_checkpoint() -> (String, String) {
+    let config = short_config();
+    let progress = RunProgress::start(
+        &config,
+        Disks::at_rest(random_positions(&config).unwrap(), 1.0, 1.0),
+        "r",
+    );
+    let bytes = checkpoint::encode(&progress);
+    let text = String::from_utf8(bytes).unwrap();
+    let (header, body) = text.split_once('\n').unwrap();
+    (header.to_string(), body.to_string())
+}
+
+/// `body` behind a header that signs it, as a writer that produced it would.
+fn signed(header: &str, body: &str) -> Vec<u8> {
+    use sha2::{Digest, Sha256};
+    let digest: String = Sha256::digest(body.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let head = header.rsplit_once("sha256=").unwrap().0;
+    format!("{head}sha256={digest}\n{body}").into_bytes()
+}
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(FUZZ_CASES))]
+    #![proptest_config(ProptestConfig::with_cases(fuzz_cases()))]
+
+    #[test]
+    fn fuzzed_sweep_files_never_panic(e in edits()) {
+        let text = mutate(&valid_sweep_text(), &e);
+        let ok = no_panic(|| {
+            if let Ok(file) = swirl::study::SweepFile::parse(&text, "fuzz.toml") {
+                for fidelity in [swirl::study::Fidelity::Quick, swirl::study::Fidelity::Paper] {
+                    let _ = file.plan(fidelity).points.len();
+                }
+            }
+        });
+        prop_assert!(ok, "panic on the sweep file {text:?}");
+    }
+
+    #[test]
+    fn fuzzed_checkpoints_never_panic_and_are_refused_or_whole(e in edits(), resign in any::<bool>()) {
+        let (header, body) = valid_checkpoint();
+        let mutated = mutate(&body, &e);
+        // Unsigned, a change is caught by the checksum; signed again, it reaches the JSON
+        // reader and the consistency checks.
+        let bytes = if resign {
+            signed(&header, &mutated)
+        } else {
+            format!("{header}\n{mutated}").into_bytes()
+        };
+        let decoded = std::panic::catch_unwind(|| checkpoint::decode(&bytes));
+        prop_assert!(decoded.is_ok(), "panic on a checkpoint mutation");
+        match decoded.unwrap() {
+            Ok(p) => {
+                let d = &p.world.disks;
+                let n = d.position.len();
+                prop_assert!(
+                    mutated == body || resign,
+                    "an unsigned change was accepted"
+                );
+                prop_assert_eq!(n, p.config.system.disks);
+                for len in [d.velocity.len(), d.spin.len(), d.angle.len(), d.diameter.len(), d.mass.len(), d.force.len(), d.torque.len(), d.wall_shear.len()] {
+                    prop_assert_eq!(len, n, "a decoded checkpoint with arrays of unequal length");
+                }
+            }
+            Err(message) => prop_assert!(!message.is_empty()),
+        }
+    }
 
     #[test]
     fn fuzzed_configuration_files_never_panic(e in edits()) {
@@ -514,7 +596,13 @@ fn send_signal(pid: u32, signal: &str) {
 }
 
 /// Number of SIGKILLs the test below sends (reports/reliability.md).
-const KILLS: usize = 5;
+/// SIGKILLs of the run (5, or `SWIRL_KILLS`: scripts/reliability-at-scale.sh runs 20).
+fn kills_wanted() -> usize {
+    std::env::var("SWIRL_KILLS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(5)
+}
 
 #[test]
 fn sigkill_at_random_moments_loses_nothing() {
@@ -530,7 +618,7 @@ fn sigkill_at_random_moments_loses_nothing() {
     // Kill moments from a fixed seed, spread over the run (about 2-3 s on 2 cores).
     let mut state: u64 = 0x5eed;
     let mut delays = Vec::new();
-    for _ in 0..KILLS {
+    for _ in 0..kills_wanted() {
         state = state
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
