@@ -18,7 +18,7 @@ kills=${2:-20}
 cargo build --release --quiet
 start=$(date +%s)
 echo "== fuzzing: $cases inputs of each of 5 kinds"
-SWIRL_FUZZ_CASES=$cases cargo test --release --quiet --test acceptance reliability::fuzzed 2>&1 \
+SWIRL_FUZZ_CASES=$cases cargo test --release --test acceptance reliability::fuzzed 2>&1 \
     | grep -E "^test |test result"
 echo "== SIGKILL of a run at $kills seeded moments"
 SWIRL_KILLS=$kills cargo test --release --quiet --test acceptance reliability::sigkill -- --nocapture 2>&1 \
@@ -27,8 +27,10 @@ echo "== SIGKILL of a sweep at $kills seeded moments"
 swirl=target/release/swirl
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-sweep() { "$swirl" sweep tests/data/tiny-sweep.toml --fidelity quick --jobs 1 --checkpoint-every 1 --out "$1"; }
-sweep "$work/straight" > /dev/null 2>&1
+# 30 cycles a point (about 20 s in all), so that every kill lands inside the sweep. `exec`,
+# so that the background job's pid is swirl's own and the SIGKILL reaches it.
+sweep() { exec "$swirl" sweep tests/data/tiny-sweep.toml --fidelity quick --cycles 30 --jobs 1 --checkpoint-every 1 --out "$1"; }
+(sweep "$work/straight") > /dev/null 2>&1
 state=24301
 landed=0
 for k in $(seq "$kills"); do
@@ -36,6 +38,7 @@ for k in $(seq "$kills"); do
     delay_ms=$(( 100 + state % 700 ))
     sweep "$work/killed" > /dev/null 2>&1 &
     pid=$!
+    [ "$(cat /proc/$pid/comm 2>/dev/null)" = swirl ] || sleep 0.05
     sleep "$(awk -v d="$delay_ms" 'BEGIN{printf "%.3f", d/1000}')"
     if kill -9 "$pid" 2>/dev/null; then
         landed=$((landed + 1))
@@ -47,7 +50,8 @@ for k in $(seq "$kills"); do
             || { echo "kill $k: $f does not parse"; exit 1; }
     done
 done
-sweep "$work/killed" > /dev/null 2>&1
+if pgrep -f "out $work/killed" > /dev/null; then echo "a killed sweep is still running"; exit 1; fi
+(sweep "$work/killed") > /dev/null 2>&1
 if cmp -s "$work/straight/sweep.json" "$work/killed/sweep.json"; then
     echo "sweep: $landed of $kills kills landed; sweep.json byte for byte that of the uninterrupted sweep"
 else

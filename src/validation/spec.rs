@@ -66,6 +66,7 @@ pub const CASE_FILES: &[(&str, &str)] = case_files!(
     "13-classifier",
     "14-readings",
     "15-normal-modes",
+    "16-chung-ooi",
 );
 
 impl CaseSpec {

@@ -27,3 +27,8 @@ fn case_04_wall_normal() {
 fn case_05_oblique_wall() {
     cases::oblique_wall().assert_passed();
 }
+
+#[test]
+fn case_16_chung_ooi() {
+    cases::chung_ooi().assert_passed();
+}

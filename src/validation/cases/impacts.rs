@@ -626,3 +626,91 @@ pub fn oblique_sweeps(report: &mut CaseReport) {
         ],
     });
 }
+
+/// The synchronized pair contact: case 05's springs on `[particle]`.
+pub fn synchronized_pair_config() -> Config {
+    let mut c = Config::default();
+    c.contact.clamp_normal = true;
+    c.particle.tangential_stiffness_ratio = 1.0 / 3.0;
+    c.particle.tangential_damping = c.particle.normal_damping / 3.0;
+    c.particle.friction = 0.5;
+    c
+}
+
+/// Case 16: Chung & Ooi's tests 5 (wall, constant v_n, varying v_t) and 7 (two identical
+/// disks, constant v_n, varying spin) with synchronized springs against the exact theory.
+pub fn chung_ooi(report: &mut CaseReport) {
+    // (a) Test 5.
+    let sync = synchronized_config();
+    let mu = sync.wall.friction;
+    let v_n = 1.0;
+    let e_n = wall_restitution(&sync, v_n);
+    for v_t in [0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 5.0] {
+        let mut setup = ImpactSetup::new(&sync, Target::Wall, v_n);
+        setup.angle_deg = (v_t / v_n).atan().to_degrees();
+        let out = run_impact(&setup);
+        let ratio = (-e_n).max(1.0 - 3.0 * mu * (1.0 + e_n) * v_n / v_t);
+        report.check(
+            format!("u'/u0, wall, v_n = 1, v_t = {v_t}"),
+            ratio,
+            out.slip_after / out.slip_before,
+            "sync_slip",
+        );
+        report.check(
+            format!("e_t, wall, v_n = 1, v_t = {v_t}"),
+            1.0 - (1.0 - ratio) / 3.0,
+            out.tangential_restitution.unwrap_or(f64::NAN),
+            "sync_e_t",
+        );
+        report.check(
+            format!("kinetic energy after ≤ before, wall, v_t = {v_t}"),
+            out.energy_before,
+            out.energy_after,
+            "energy",
+        );
+    }
+    // (b) Test 7.
+    let pair = synchronized_pair_config();
+    let mu = pair.particle.friction;
+    let e_n = normal_impact(
+        &ImpactSetup::new(&pair, Target::Disk, v_n).normal_contact(),
+        v_n,
+    )
+    .restitution;
+    let radius = 0.5 * pair.system.disk_diameter;
+    let mut steps = 0;
+    for x in [0.25, 0.5, 1.0, 1.5, 2.0, 4.0] {
+        // |u0| = r ω0 with x = 3μ(1 + e_n) v_n/|u0|.
+        let u0 = 3.0 * mu * (1.0 + e_n) * v_n / x;
+        let mut setup = ImpactSetup::new(&pair, Target::Disk, v_n);
+        setup.spin = u0 / radius;
+        let out = run_impact(&setup);
+        steps = out.contact_steps;
+        let theory = (-e_n).max(1.0 - x);
+        let measured = out.slip_after / out.slip_before;
+        // The fixed-frame theory misses the turn of the line of centres while the disks
+        // move apart sideways: by Δφ ≈ ½ |Δv_t| t_c/σ, with Δv_t = (u0 − u')/3 the change of
+        // their relative tangential velocity; it mixes the two springs at that order.
+        let turn =
+            0.5 * (u0 * (1.0 - theory) / 3.0).abs() * out.duration / pair.system.disk_diameter;
+        report.check(
+            format!(
+                "|u'/u0 − theory| − Δφ, two disks, v_n = 1, spin with x = {x} (u'/u0 = \
+                 {measured:.6} against {theory:.6}, Δφ = {turn:.2e})"
+            ),
+            0.0,
+            (measured - theory).abs() - turn,
+            "sync_slip_pair",
+        );
+        report.check(
+            format!("kinetic energy after ≤ before, two disks, x = {x}"),
+            out.energy_before,
+            out.energy_after,
+            "energy",
+        );
+    }
+    report.notes.push(format!(
+        "e_n at v_n = 1: wall {:.6}, pair {e_n:.6} (ODE); the pair contact lasts {steps} steps.",
+        wall_restitution(&sync, v_n)
+    ));
+}

@@ -129,6 +129,13 @@ pub fn normal_modes() -> CaseReport {
     r
 }
 
+/// Case 16: Chung & Ooi's tests 5 and 7 in 2D.
+pub fn chung_ooi() -> CaseReport {
+    let mut r = CaseReport::new("16-chung-ooi");
+    impacts::chung_ooi(&mut r);
+    r
+}
+
 /// Every case, in the order of the report.
 pub fn all() -> Vec<fn() -> CaseReport> {
     vec![
@@ -147,5 +154,6 @@ pub fn all() -> Vec<fn() -> CaseReport> {
         classifier,
         readings,
         normal_modes,
+        chung_ooi,
     ]
 }
