@@ -12,7 +12,7 @@ pub fn box_half_width(world: &World) -> f64 {
 }
 
 /// The disks of `world` as a LAMMPS data file: one atom type, diameter and density per
-/// atom (2D: `density = m / (π r²)`, so LAMMPS gets the same mass), positions at z = 0,
+/// atom, positions at z = 0,
 /// and a `Velocities` section with `v` and the spin `ω_z`. The box is a square of half-width
 /// `half_width` around the origin.
 pub fn write_data(world: &World, half_width: f64) -> String {
@@ -30,7 +30,10 @@ pub fn write_data(world: &World, half_width: f64) -> String {
     let _ = writeln!(out, "-0.5 0.5 zlo zhi\n\nAtoms # sphere\n");
     for i in 0..d.len() {
         let r = 0.5 * d.diameter[i];
-        let density = d.mass[i] / (PI * r * r);
+        // LAMMPS (atom_style sphere, read_data) takes the mass as the density times the
+        // sphere's volume 4/3 π r³, in 2D too: written as m/(π r²), a disk of mass 1 was read
+        // as 2/3 (tests/acceptance/lammps.rs checks the mass LAMMPS reads).
+        let density = d.mass[i] / (4.0 / 3.0 * PI * r * r * r);
         let p = d.position[i];
         let _ = writeln!(
             out,

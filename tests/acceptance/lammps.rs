@@ -18,3 +18,53 @@ fn two_body_impacts_agree_with_lammps() {
     let _ = std::fs::remove_dir_all(&work);
     assert!(failed.is_empty(), "{}", failed.join("\n"));
 }
+
+#[test]
+fn lammps_reads_the_masses_and_diameters_swirl_writes() {
+    if !lammps_available() {
+        eprintln!("skipped: LAMMPS (lmp) is not installed; scripts/install-bench-tools.sh lammps");
+        return;
+    }
+    use swirl::config::Config;
+    let config = Config::default();
+    let (world, _) = swirl::protocol::init::prepared_at_rest(
+        &config,
+        swirl::protocol::init::random_positions(&config).unwrap(),
+    );
+    let dir = std::env::temp_dir().join(format!("swirl-lammps-data-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let data = dir.join("start.data");
+    std::fs::write(
+        &data,
+        swirl::io::lammps::write_data(&world, swirl::io::lammps::box_half_width(&world)),
+    )
+    .unwrap();
+    let input = dir.join("read.in");
+    std::fs::write(
+        &input,
+        format!(
+            "units lj\ndimension 2\nboundary f f p\natom_style sphere\natom_modify map array\n\
+             read_data {}\ncompute p all property/atom mass diameter\n\
+             variable m equal c_p[1][1]\nvariable d equal c_p[1][2]\n\
+             thermo_style custom step v_m v_d\nthermo_modify format float %.15g\nrun 0\n",
+            data.display()
+        ),
+    )
+    .unwrap();
+    let out = std::process::Command::new("lmp")
+        .args(["-in", input.to_str().unwrap(), "-log", "none"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    let _ = std::fs::remove_dir_all(&dir);
+    let row: Vec<f64> = text
+        .lines()
+        .skip_while(|l| !l.trim_start().starts_with("Step"))
+        .nth(1)
+        .unwrap_or_else(|| panic!("{text}"))
+        .split_whitespace()
+        .filter_map(|x| x.parse().ok())
+        .collect();
+    approx::assert_relative_eq!(row[1], config.system.disk_mass, max_relative = 1e-12);
+    approx::assert_relative_eq!(row[2], config.system.disk_diameter, max_relative = 1e-12);
+}

@@ -637,6 +637,16 @@ pub fn synchronized_pair_config() -> Config {
     c
 }
 
+/// The two terms by which a pair's oblique impact leaves the fixed-frame synchronized
+/// theory, as a bound on `|u'/u0 − theory|` (the case file's `sync_slip_pair`): with `V` the
+/// largest relative tangential velocity of the centres, the line of centres turns by
+/// `Δφ ≈ ½ V t_c/d`; and it rotates at up to `Ω = V/d`, which with torque arms `σ/2` (not the
+/// contact point's `r/2`) slips the contact by `Ω δ`, a shear error of `Ω δ t_c` against the
+/// shear `(|u0|/v_n) δ`, that is `V t_c v_n/(d |u0|)`.
+fn frame_terms(v: f64, u0: f64, v_n: f64, duration: f64, d: f64) -> f64 {
+    0.5 * v * duration / d + v * duration * v_n / (d * u0)
+}
+
 /// Case 16: Chung & Ooi's tests 5 (wall, constant v_n, varying v_t) and 7 (two identical
 /// disks, constant v_n, varying spin) with synchronized springs against the exact theory.
 pub fn chung_ooi(report: &mut CaseReport) {
@@ -688,15 +698,20 @@ pub fn chung_ooi(report: &mut CaseReport) {
         steps = out.contact_steps;
         let theory = (-e_n).max(1.0 - x);
         let measured = out.slip_after / out.slip_before;
-        // The fixed-frame theory misses the turn of the line of centres while the disks
-        // move apart sideways: by Δφ ≈ ½ |Δv_t| t_c/σ, with Δv_t = (u0 − u')/3 the change of
-        // their relative tangential velocity; it mixes the two springs at that order.
-        let turn =
-            0.5 * (u0 * (1.0 - theory) / 3.0).abs() * out.duration / pair.system.disk_diameter;
+        // What the fixed-frame theory misses for two free disks (the case file's
+        // sync_slip_pair): the turn of the line of centres and the slip that its rotation
+        // makes with arms σ/2.
+        let turn = frame_terms(
+            (u0 * (1.0 - theory) / 3.0).abs(),
+            u0.abs(),
+            v_n,
+            out.duration,
+            pair.system.disk_diameter,
+        );
         report.check(
             format!(
-                "|u'/u0 − theory| − Δφ, two disks, v_n = 1, spin with x = {x} (u'/u0 = \
-                 {measured:.6} against {theory:.6}, Δφ = {turn:.2e})"
+                "|u'/u0 − theory| − frame terms, two disks, v_n = 1, spin with x = {x} \
+                 (u'/u0 = {measured:.6} against {theory:.6}, frame terms {turn:.2e})"
             ),
             0.0,
             (measured - theory).abs() - turn,
