@@ -115,7 +115,8 @@ struct CrossCheckArgs {
     /// Report directory (created if needed).
     #[arg(short, long, default_value = "reports/lammps")]
     out: PathBuf,
-    /// Only the two-body impacts (seconds), not the state points.
+    /// Only the two-body impacts (seconds); the state points are taken from the
+    /// state-points.csv the last full run left in --out, when there is one.
     #[arg(long)]
     impacts_only: bool,
     /// Seeds of every state point.
@@ -825,7 +826,8 @@ fn print_report(json: bool, report: &impl serde::Serialize, table: String) {
 
 fn cross_check(args: CrossCheckArgs) -> Result<(), String> {
     use swirl::validation::lammps::{
-        compare_state_points, cross_check, lammps_available, report_markdown, StatePointProtocol,
+        compare_state_points, cross_check, lammps_available, parse_state_points_csv,
+        report_markdown, state_points_csv, StatePointProtocol,
     };
     if !lammps_available() {
         return Err("LAMMPS (lmp) is not installed: scripts/install-bench-tools.sh lammps".into());
@@ -838,26 +840,32 @@ fn cross_check(args: CrossCheckArgs) -> Result<(), String> {
         averaged_after: 5,
         samples_per_cycle: 20,
     };
-    let points = if args.impacts_only {
-        None
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let saved = args.out.join("state-points.csv");
+    let (points, seeds) = if args.impacts_only {
+        // The state points of the last full run, when it left them.
+        match std::fs::read_to_string(&saved) {
+            Ok(text) => {
+                let (p, s) = parse_state_points_csv(&text)?;
+                eprintln!("state points from {} (not run again)", saved.display());
+                (Some(p), s)
+            }
+            Err(_) => (None, args.seeds.clone()),
+        }
     } else {
         eprintln!(
             "state points in both engines ({} seeds, two runs at a time) …",
             args.seeds.len()
         );
-        Some(compare_state_points(
-            &args.seeds,
-            &protocol,
-            &work.join("points"),
-        )?)
+        let p = compare_state_points(&args.seeds, &protocol, &work.join("points"))?;
+        swirl::io::atomic::write_atomic(&saved, state_points_csv(&p, &args.seeds).as_bytes())
+            .map_err(|e| format!("{}: {e}", saved.display()))?;
+        (Some(p), args.seeds.clone())
     };
     let text = report_markdown(
         &checks,
-        points
-            .as_deref()
-            .map(|p| (p, &protocol, args.seeds.as_slice())),
+        points.as_deref().map(|p| (p, &protocol, seeds.as_slice())),
     );
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let path = args.out.join("README.md");
     swirl::io::atomic::write_atomic(&path, text.as_bytes())
         .map_err(|e| format!("{}: {e}", path.display()))?;

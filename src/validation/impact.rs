@@ -37,6 +37,9 @@ pub struct ImpactSetup {
     /// Where in a step the contact begins, in [0, 1): the initial gap is
     /// `speed · dt · (2 + phase)`.
     pub phase: f64,
+    /// The partner disk's diameter as a multiple of the moving disk's (pairs only; 1 for
+    /// identical disks). Its mass scales with its area, as for disks of one material.
+    pub partner_size: f64,
 }
 
 impl ImpactSetup {
@@ -48,15 +51,36 @@ impl ImpactSetup {
             angle_deg: 0.0,
             spin: 0.0,
             phase: 0.5,
+            partner_size: 1.0,
+        }
+    }
+
+    /// Diameters and masses of the moving disk and of its partner (pairs).
+    pub fn disks(&self) -> ((f64, f64), (f64, f64)) {
+        let (sigma, m) = (
+            self.config.system.disk_diameter,
+            self.config.system.disk_mass,
+        );
+        let k = self.partner_size;
+        ((sigma, m), (k * sigma, k * k * m))
+    }
+
+    /// The moving disk's share `m_2/(m_1 + m_2)` of the relative velocity, with the centre of
+    /// mass of a pair at rest (1 at the wall).
+    pub fn share(&self) -> f64 {
+        let ((_, m1), (_, m2)) = self.disks();
+        match self.target {
+            Target::Disk => m2 / (m1 + m2),
+            Target::Wall => 1.0,
         }
     }
 
     /// The effective mass of the contact.
     pub fn effective_mass(&self) -> f64 {
-        let m = self.config.system.disk_mass;
+        let ((_, m1), (_, m2)) = self.disks();
         match self.target {
-            Target::Disk => m / 2.0,
-            Target::Wall => m,
+            Target::Disk => m1 * m2 / (m1 + m2),
+            Target::Wall => m1,
         }
     }
 
@@ -68,13 +92,14 @@ impl ImpactSetup {
         };
         // The reference writes the Hertz factor as sqrt(δ/ℓ): ℓ = d for the paper's reading,
         // ℓ = 1/R_eff for sqrt(δ R_eff) (R_eff = σ/4 for equal disks, σ/2 at the wall).
-        let sigma = self.config.system.disk_diameter;
+        let ((s1, _), (s2, _)) = self.disks();
+        let (contact, r_eff) = match self.target {
+            Target::Disk => (0.5 * (s1 + s2), 0.25 * s1 * s2 / (0.5 * (s1 + s2))),
+            Target::Wall => (s1, 0.5 * s1),
+        };
         let diameter = match self.config.contact.hertz_scale {
-            HertzScale::Diameter => sigma,
-            HertzScale::EffectiveRadius => match self.target {
-                Target::Disk => 4.0 / sigma,
-                Target::Wall => 2.0 / sigma,
-            },
+            HertzScale::Diameter => contact,
+            HertzScale::EffectiveRadius => 1.0 / r_eff,
         };
         super::reference::NormalContact {
             law: self.config.contact.normal_law,
@@ -138,24 +163,36 @@ pub fn run_impact(setup: &ImpactSetup) -> ImpactOutcome {
 
     // Normal along +y from the target to the moving disk; tangent along +x. The slip of the
     // moving disk's contact point (at −r ŷ) is u = v_x + ω r.
+    let ((s1, _), (s2, m2)) = setup.disks();
+    let contact_distance = 0.5 * (s1 + s2);
+    let share = setup.share();
     let (positions, velocities) = match setup.target {
         Target::Wall => {
             let y = -(FLAT_WALL_RADIUS - radius) + gap;
             (vec![Vec2::new(0.0, y)], vec![Vec2::new(v_t, -v_n)])
         }
         Target::Disk => {
-            let y = 0.5 * (sigma + gap);
+            // The centre of mass at rest at the origin (for equal disks: ±½ of the gap and of
+            // the velocities).
+            let distance = contact_distance + gap;
             (
-                vec![Vec2::new(0.0, y), Vec2::new(0.0, -y)],
                 vec![
-                    Vec2::new(0.5 * v_t, -0.5 * v_n),
-                    Vec2::new(-0.5 * v_t, 0.5 * v_n),
+                    Vec2::new(0.0, share * distance),
+                    Vec2::new(0.0, -(1.0 - share) * distance),
+                ],
+                vec![
+                    Vec2::new(share * v_t, -share * v_n),
+                    Vec2::new(-(1.0 - share) * v_t, (1.0 - share) * v_n),
                 ],
             )
         }
     };
     config.system.disks = positions.len();
     let mut disks = Disks::at_rest(positions, sigma, config.system.disk_mass);
+    if setup.target == Target::Disk {
+        disks.diameter[1] = s2;
+        disks.mass[1] = m2;
+    }
     disks.velocity = velocities;
     disks.spin[0] = setup.spin;
     let mut world = config.world(disks);
@@ -173,7 +210,10 @@ pub fn run_impact(setup: &ImpactSetup) -> ImpactOutcome {
             Target::Disk => {
                 let s = d.position[0] - d.position[1];
                 let r = s.norm();
-                (sigma - r, -(d.velocity[0] - d.velocity[1]).dot(&(s / r)))
+                (
+                    contact_distance - r,
+                    -(d.velocity[0] - d.velocity[1]).dot(&(s / r)),
+                )
             }
         }
     };
@@ -181,7 +221,9 @@ pub fn run_impact(setup: &ImpactSetup) -> ImpactOutcome {
         let d = &w.disks;
         match setup.target {
             Target::Wall => d.velocity[0].x + d.spin[0] * radius,
-            Target::Disk => (d.velocity[0].x - d.velocity[1].x) + radius * (d.spin[0] + d.spin[1]),
+            Target::Disk => {
+                (d.velocity[0].x - d.velocity[1].x) + 0.5 * (s1 * d.spin[0] + s2 * d.spin[1])
+            }
         }
     };
     let end_function = |delta: f64, rate: f64| -> f64 {
@@ -233,10 +275,7 @@ pub fn run_impact(setup: &ImpactSetup) -> ImpactOutcome {
     let (_, rate_after) = overlap(&world);
     let d = &world.disks;
     let moving_v_t = d.velocity[0].x;
-    let v_t_before = match setup.target {
-        Target::Wall => v_t,
-        Target::Disk => 0.5 * v_t,
-    };
+    let v_t_before = share * v_t;
     ImpactOutcome {
         duration: end - touch,
         contact_steps,

@@ -102,13 +102,29 @@ pub fn lammps_impact(
     let v_n = setup.speed;
     let v_t = v_n * setup.angle_deg.to_radians().tan();
     let gap = v_n * dt * (2.0 + setup.phase);
+    let ((s1, _), (s2, m2)) = setup.disks();
+    let contact_distance = 0.5 * (s1 + s2);
+    let share = setup.share();
     let (target, y0, vx, vy) = match (setup.target, wall) {
         (Target::Wall, LammpsWall::Plane) => ("wall", radius + gap, v_t, -v_n),
         (Target::Wall, LammpsWall::Container) => {
             ("region", -(CONTAINER_RADIUS - radius) + gap, v_t, -v_n)
         }
-        (Target::Disk, _) => ("pair", 0.5 * (sigma + gap), 0.5 * v_t, -0.5 * v_n),
+        (Target::Disk, _) => (
+            "pair",
+            share * (contact_distance + gap),
+            share * v_t,
+            -share * v_n,
+        ),
     };
+    // Disk 2 of a pair as run_impact places it, and the pair coefficients' factor.
+    let (y2, vx2, vy2) = (
+        -(1.0 - share) * (contact_distance + gap),
+        -(1.0 - share) * v_t,
+        (1.0 - share) * v_n,
+    );
+    let r_eff = 0.25 * s1 * s2 / contact_distance;
+    let pk = 1.0 / (contact_distance * r_eff).sqrt();
     std::fs::create_dir_all(work).map_err(|e| format!("{}: {e}", work.display()))?;
     let input = work.join("impact.in");
     let out = work.join("series.txt");
@@ -128,6 +144,12 @@ pub fn lammps_impact(
         ("vx", format!("{vx:.17e}")),
         ("vy", format!("{vy:.17e}")),
         ("w", format!("{:.17e}", setup.spin)),
+        ("yb", format!("{y2:.17e}")),
+        ("vxb", format!("{vx2:.17e}")),
+        ("vyb", format!("{vy2:.17e}")),
+        ("db", format!("{s2:.17e}")),
+        ("mb", format!("{m2:.17e}")),
+        ("pk", format!("{pk:.17e}")),
         ("dt", format!("{dt:.17e}")),
         ("steps", steps.to_string()),
         ("out", out.display().to_string()),
@@ -174,7 +196,10 @@ pub fn lammps_impact(
             (Target::Disk, _) => {
                 let (sx, sy) = (r[1] - r[6], r[2] - r[7]);
                 let d = (sx * sx + sy * sy).sqrt();
-                (sigma - d, -((r[3] - r[8]) * sx + (r[4] - r[9]) * sy) / d)
+                (
+                    contact_distance - d,
+                    -((r[3] - r[8]) * sx + (r[4] - r[9]) * sy) / d,
+                )
             }
         }
     };
@@ -195,10 +220,7 @@ pub fn lammps_impact(
     let after = rows
         .get(k_end + 3)
         .ok_or("the LAMMPS series ends too soon after the impact")?;
-    let v_t_before = match setup.target {
-        Target::Wall => v_t,
-        Target::Disk => 0.5 * v_t,
-    };
+    let v_t_before = share * v_t;
     Ok(Measured {
         duration: t_end - touch,
         normal_restitution: -overlap(after).1 / v_n,
@@ -251,11 +273,14 @@ impl CrossCheck {
                     + x * x / (2.0 * FLAT_WALL_RADIUS * delta)
             }
             Target::Disk => {
-                // Relative tangential velocity of the centres, before and after.
+                // Relative tangential velocity of the centres, before and after (the moving
+                // disk carries the share m_2/(m_1 + m_2) of it).
+                let relative_after = self.swirl.tangential_velocity_after / s.share();
                 let before = v_t.abs();
-                let after = 2.0 * self.swirl.tangential_velocity_after.abs();
-                let change = (2.0 * self.swirl.tangential_velocity_after - v_t).abs();
-                let r = s.config.system.disk_diameter;
+                let after = relative_after.abs();
+                let change = (relative_after - v_t).abs();
+                let ((s1, _), (s2, _)) = s.disks();
+                let r = 0.5 * (s1 + s2);
                 2.0 * before.max(after) * self.tangential_bound() * change * t_c / (r * s.speed)
             }
         };
@@ -264,7 +289,8 @@ impl CrossCheck {
 }
 
 /// The impacts of the cross-check: pair and wall, head-on at v = 0.1, 1, 3; oblique at
-/// v_n = 1 and 15°–75°; a spinning disk head-on on the wall and on a disk.
+/// v_n = 1 and 15°–75°; a spinning disk head-on on the wall and on a disk; disks σ and 2σ at
+/// speed 1 and 20°–80° (Chung & Ooi's test 8); the container's cylinder head-on.
 pub fn impacts() -> Vec<(String, ImpactSetup, LammpsWall)> {
     let config = Config::default();
     let mut out = Vec::new();
@@ -289,6 +315,18 @@ pub fn impacts() -> Vec<(String, ImpactSetup, LammpsWall)> {
         s.spin = 20.0;
         out.push((
             format!("{name}, head-on, v = 1, ω0 = 20"),
+            s,
+            LammpsWall::Plane,
+        ));
+    }
+    // Chung & Ooi's test 8: disks of diameters σ and 2σ (masses m and 4m), total speed 1.
+    for angle in [20.0, 40.0, 60.0, 80.0] {
+        let th: f64 = f64::to_radians(angle);
+        let mut s = ImpactSetup::new(&config, Target::Disk, th.cos());
+        s.angle_deg = angle;
+        s.partner_size = 2.0;
+        out.push((
+            format!("pair σ and 2σ, speed 1 at {angle}°"),
             s,
             LammpsWall::Plane,
         ));
@@ -864,4 +902,100 @@ pub fn report_markdown(
           swirl cross-check --out reports/lammps          # both tables (about 20 core-minutes)\n\
           ```\n";
     s
+}
+
+/// The per-seed observables of `points` as CSV (`state-points.csv` beside the report), so
+/// that the report can be written again without running the state points.
+pub fn state_points_csv(points: &[StatePointComparison], seeds: &[u64]) -> String {
+    let mut s = String::from(
+        "point,engine,seed,f_hex,f_sq,kinetic_per_disk,wall_contacts,gyration_radius\n",
+    );
+    for p in points {
+        for (engine, runs) in [("swirl", &p.swirl), ("lammps", &p.lammps)] {
+            for (o, seed) in runs.iter().zip(seeds) {
+                let v = o.values();
+                s += &format!(
+                    "{},{engine},{seed},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e}\n",
+                    p.label, v[0], v[1], v[2], v[3], v[4]
+                );
+            }
+        }
+    }
+    s
+}
+
+/// [`state_points_csv`] read back: the comparisons and their seeds.
+pub fn parse_state_points_csv(text: &str) -> Result<(Vec<StatePointComparison>, Vec<u64>), String> {
+    let mut points: Vec<StatePointComparison> = Vec::new();
+    let mut seeds: Vec<u64> = Vec::new();
+    for (k, line) in text.lines().enumerate().skip(1) {
+        // The point's label holds a comma itself: the other seven fields are split from the
+        // right.
+        let mut f: Vec<&str> = line.rsplitn(8, ',').collect();
+        f.reverse();
+        if f.len() != 8 {
+            return Err(format!("state-points.csv:{}: expected 8 fields", k + 1));
+        }
+        let num = |i: usize| -> Result<f64, String> {
+            f[i].parse()
+                .map_err(|_| format!("state-points.csv:{}: `{}` is not a number", k + 1, f[i]))
+        };
+        let o = Observables {
+            f_hex: num(3)?,
+            f_sq: num(4)?,
+            kinetic_per_disk: num(5)?,
+            wall_contacts: num(6)?,
+            gyration_radius: num(7)?,
+        };
+        let seed: u64 = f[2]
+            .parse()
+            .map_err(|_| format!("state-points.csv:{}: bad seed", k + 1))?;
+        if !seeds.contains(&seed) {
+            seeds.push(seed);
+        }
+        let at = match points.iter().position(|p| p.label == f[0]) {
+            Some(i) => i,
+            None => {
+                points.push(StatePointComparison {
+                    label: f[0].to_string(),
+                    swirl: Vec::new(),
+                    lammps: Vec::new(),
+                });
+                points.len() - 1
+            }
+        };
+        match f[1] {
+            "swirl" => points[at].swirl.push(o),
+            "lammps" => points[at].lammps.push(o),
+            other => return Err(format!("state-points.csv:{}: engine `{other}`", k + 1)),
+        }
+    }
+    Ok((points, seeds))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_state_points_survive_their_csv() {
+        let o = |x: f64| Observables {
+            f_hex: x,
+            f_sq: 2.0 * x,
+            kinetic_per_disk: 1.0 / 3.0 + x,
+            wall_contacts: 1.5,
+            gyration_radius: 6.0 + x,
+        };
+        let points = vec![StatePointComparison {
+            label: "A = 7, P = 20".into(),
+            swirl: vec![o(0.1), o(0.2)],
+            lammps: vec![o(0.3), o(0.4)],
+        }];
+        let (back, seeds) = parse_state_points_csv(&state_points_csv(&points, &[1, 2])).unwrap();
+        assert_eq!(seeds, vec![1, 2]);
+        assert_eq!(back.len(), 1);
+        assert_eq!(back[0].label, points[0].label);
+        assert_eq!(back[0].swirl, points[0].swirl);
+        assert_eq!(back[0].lammps, points[0].lammps);
+    }
 }

@@ -1,5 +1,5 @@
 //! The physics cross-check against LAMMPS (`src/validation/lammps.rs`): two-body impacts,
-//! pair and wall, normal and oblique, with spin, in both engines. Skipped with a message when
+//! equal and unequal pairs and the wall, normal and oblique, with spin, in both engines. Skipped with a message when
 //! `lmp` is not installed (`scripts/install-bench-tools.sh lammps`; `.ci/run` installs it
 //! when it can). The report with the tables: `swirl cross-check --out reports/lammps`.
 
