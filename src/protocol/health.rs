@@ -1,7 +1,7 @@
 //! Numerical health of a run: what stops it, with a message a user can act on.
 
 use crate::config::Config;
-use crate::engine::contact::{NormalLaw, SpringDashpot};
+use crate::engine::contact::{normal_elastic_energy, normal_stiffness, NormalLaw, SpringDashpot};
 use crate::engine::state::World;
 use crate::engine::stats::StepStats;
 use serde::{Deserialize, Serialize};
@@ -169,11 +169,8 @@ pub fn contact_omega_squared(
     effective_mass: f64,
 ) -> f64 {
     let f = law.contact_factor(overlap, diameter, effective_radius);
-    let normal = match law.law {
-        NormalLaw::Hertz => 1.5 * f * law.normal_stiffness,
-        NormalLaw::Linear => law.normal_stiffness,
-    };
-    normal.max(3.0 * f * law.tangential_stiffness) / effective_mass
+    normal_stiffness(law.law, law.normal_stiffness, f).max(3.0 * f * law.tangential_stiffness)
+        / effective_mass
 }
 
 /// Elastic energy the normal spring holds at overlap `δ`: `∫ f k_n δ dδ`, that is
@@ -185,11 +182,7 @@ pub fn elastic_energy(
     effective_radius: f64,
 ) -> f64 {
     let f = law.contact_factor(overlap, diameter, effective_radius);
-    let share = match law.law {
-        NormalLaw::Hertz => 0.4,
-        NormalLaw::Linear => 0.5,
-    };
-    share * f * law.normal_stiffness * overlap * overlap
+    normal_elastic_energy(law.law, law.normal_stiffness, f, overlap)
 }
 
 /// Check the state after a step: every position and velocity finite, no disk outside the

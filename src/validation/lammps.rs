@@ -74,6 +74,26 @@ impl From<&ImpactOutcome> for Measured {
     }
 }
 
+/// Run `lmp` with `args`; its last lines of output in the error when it fails.
+fn run_lammps(args: &[String]) -> Result<(), String> {
+    let run = Command::new("lmp")
+        .args(args)
+        .output()
+        .map_err(|e| format!("lmp: {e}"))?;
+    if run.status.success() {
+        return Ok(());
+    }
+    Err(format!(
+        "lmp failed: {}",
+        String::from_utf8_lossy(&run.stdout)
+            .lines()
+            .rev()
+            .take(5)
+            .collect::<Vec<_>>()
+            .join(" | ")
+    ))
+}
+
 /// Which wall LAMMPS's disk hits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LammpsWall {
@@ -156,21 +176,7 @@ pub fn lammps_impact(
     ] {
         args.extend(var(k, v));
     }
-    let run = Command::new("lmp")
-        .args(&args)
-        .output()
-        .map_err(|e| format!("lmp: {e}"))?;
-    if !run.status.success() {
-        return Err(format!(
-            "lmp failed: {}",
-            String::from_utf8_lossy(&run.stdout)
-                .lines()
-                .rev()
-                .take(5)
-                .collect::<Vec<_>>()
-                .join(" | ")
-        ));
-    }
+    run_lammps(&args)?;
     let text = std::fs::read_to_string(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let rows: Vec<Vec<f64>> = text
         .lines()
@@ -624,17 +630,7 @@ pub fn lammps_state_point(
     ] {
         args.extend(["-var".to_string(), k.to_string(), v]);
     }
-    let run = Command::new("lmp")
-        .args(&args)
-        .output()
-        .map_err(|e| format!("lmp: {e}"))?;
-    if !run.status.success() {
-        return Err(format!(
-            "lmp failed on {}: {}",
-            work.display(),
-            String::from_utf8_lossy(&run.stdout)
-        ));
-    }
+    run_lammps(&args).map_err(|e| format!("{}: {e}", work.display()))?;
     let text = std::fs::read_to_string(&dump).map_err(|e| format!("{}: {e}", dump.display()))?;
     let container = config.container();
     let dt = config.time_step();

@@ -17,7 +17,7 @@
 
 use crate::config::Config;
 use crate::engine::contact::pair::PairHistory;
-use crate::engine::contact::{normal_force, NormalLaw, SpringDashpot};
+use crate::engine::contact::{normal_force, normal_stiffness, SpringDashpot};
 use crate::engine::history::PairEntry;
 use crate::engine::state::{Disks, World};
 use crate::engine::step::Stepper;
@@ -62,10 +62,7 @@ pub fn linear_contacts(world: &World, config: &Config) -> Vec<LinearContact> {
     let terms = |law: &SpringDashpot, overlap: f64, diameter: f64, r_eff: f64| {
         let f = law.contact_factor(overlap, diameter, r_eff);
         let force = normal_force(law, f, overlap, 0.0, 1.0);
-        let normal = match law.law {
-            NormalLaw::Hertz => 1.5 * f * law.normal_stiffness,
-            NormalLaw::Linear => law.normal_stiffness,
-        };
+        let normal = normal_stiffness(law.law, law.normal_stiffness, f);
         (force, normal, f * law.tangential_stiffness)
     };
     for i in 0..d.len() {

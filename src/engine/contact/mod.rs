@@ -23,7 +23,10 @@ pub mod wall;
 pub use bridge::{bridge_force, BridgeLaw, BridgeOutcome, FrictionLoad};
 pub use drag::bottom_drag;
 pub use model::{ContactGeometry, ContactMemory, ContactModel, ContactOutcome, SpringDashpot};
-pub use normal::{contact_factor, hertz_argument, normal_force, HertzScale, NormalLaw};
+pub use normal::{
+    contact_factor, hertz_argument, normal_elastic_energy, normal_force, normal_stiffness,
+    HertzScale, NormalLaw,
+};
 pub use pair::{pair_geometry, pair_interaction, PairHistory, PairKinematics, PairOutcome};
 pub(crate) use tangential::tangential;
 pub use tangential::{is_first_step, slip_interval, tangential_force, TangentialOutcome};

@@ -75,3 +75,31 @@ pub fn normal_force(
         force
     }
 }
+
+/// `dF_n/dδ` of the elastic part at overlap `δ`, given the contact factor `f` there: the
+/// factor grows as `sqrt(δ)` under both Hertz readings, so `3/2 f k_n`; `k_n` for the linear
+/// law. The linear theory of a packing (validation case 15) and the health check's
+/// resolution limit read it.
+#[inline]
+pub fn normal_stiffness(law: NormalLaw, stiffness: f64, contact_factor: f64) -> f64 {
+    match law {
+        NormalLaw::Hertz => 1.5 * contact_factor * stiffness,
+        NormalLaw::Linear => stiffness,
+    }
+}
+
+/// The elastic energy `∫ f k_n δ dδ` the normal spring holds at overlap `δ`: `2/5 f k_n δ²`
+/// (Hertz) or `k_n δ²/2` (linear).
+#[inline]
+pub fn normal_elastic_energy(
+    law: NormalLaw,
+    stiffness: f64,
+    contact_factor: f64,
+    overlap: f64,
+) -> f64 {
+    let share = match law {
+        NormalLaw::Hertz => 0.4,
+        NormalLaw::Linear => 0.5,
+    };
+    share * contact_factor * stiffness * overlap * overlap
+}
