@@ -879,7 +879,14 @@ pub fn report_markdown(
                 );
             }
         }
-        s += "\n";
+        s += "\nWith three seeds an engine's standard error rests on two degrees of freedom, so the \
+              3-s.e. test fails by chance in about 4 % of comparisons (Welch's t with about four \
+              degrees of freedom): among 15 comparisons one failure is what chance gives, and more \
+              seeds (`--seeds`) decide a single one. **History:** the first run of this table \
+              passed 4 of 15, with LAMMPS's kinetic energy 8–15 % low, fewer wall contacts and a \
+              smaller cluster at every point. The cause was swirl's LAMMPS data file, which gave \
+              every disk the mass 2/3 (`read_data` multiplies the density by 4/3 π r³ in 2D too); \
+              it is fixed, and `tests/acceptance/lammps.rs` checks the mass LAMMPS reads.\n\n";
     }
     s += "## What cannot be compared\n\n\
           - **Capillary bridges.** LAMMPS has no minimal capillary model (a constant attraction \
