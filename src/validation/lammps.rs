@@ -837,7 +837,7 @@ pub fn report_markdown(
           The first run of this table showed the normal quantities of oblique impacts differing \
           by up to 1e-5 where the order of operations alone allows 1e-9; the two geometric \
           terms above are what explains them, and they were derived after that run, not fitted \
-          to it (each bound is the mechanism's own size, 10–30 times the difference seen).\n\n";
+          to it (each bound is the mechanism's own size, at least 12 times the difference seen).\n\n";
     if let Some((points, protocol, seeds)) = points {
         let all: Vec<bool> = points
             .iter()
