@@ -827,9 +827,9 @@ pub fn report_markdown(
           - *e_t and the rebound spin*: on a contact's first step swirl loads the tangential \
           spring with the slip since the touch, LAMMPS with a whole step's. The shear runs ahead \
           by at most |u_t| dt against a mean of about |u_t| t_c/2, so the tangential impulse, \
-          1 − e_t and the spin differ by at most 2/N_c of their value. In sliding impacts (60°, \
-          75°, a spinning disk) both are at the Coulomb limit from the start and agree to 1e-5 \
-          or better.\n\
+          1 − e_t and the spin differ by at most 2/N_c of their value. In sliding impacts (the wall \
+          at 60° and 75°, the equal pair at 75°, σ and 2σ at 80°, the spinning disks) both are at \
+          the Coulomb limit from the start and agree to 1e-4 or better.\n\
           - *the container wall*: LAMMPS's `wall/gran/region` on the container's cylinder \
           (R = 12.25), with the effective radius 0.5·2R/(2R − 0.5) that `benches/lammps/swirl.in` \
           and `state-point.in` use, agrees with swirl's wall head-on as the plane does: the \
