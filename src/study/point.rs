@@ -63,22 +63,12 @@ pub fn run_point(
                     config: config.clone(),
                     ..summary
                 };
-                let json = serde_json::to_string_pretty(&kept).expect("summary serialises");
-                write_atomic(&dir.join("config.toml"), describe_config(config).as_bytes())
-                    .and_then(|()| {
-                        write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())
-                    })
-                    .map_err(|e| format!("{}: {e}", dir.display()))?;
+                write_summary(dir, config, &kept)?;
                 return Ok((PointOutcome::Kept, kept));
             }
             let frames = fs::read_to_string(dir.join("frames.txt")).unwrap_or_default();
             if let Some(new) = reclassify(&summary, config, &frames) {
-                let json = serde_json::to_string_pretty(&new).expect("summary serialises");
-                write_atomic(&dir.join("config.toml"), describe_config(config).as_bytes())
-                    .and_then(|()| {
-                        write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())
-                    })
-                    .map_err(|e| format!("{}: {e}", dir.display()))?;
+                write_summary(dir, config, &new)?;
                 return Ok((PointOutcome::Reclassified, new));
             }
         }
@@ -109,6 +99,15 @@ pub fn run_point(
         true,
     )?;
     Ok((PointOutcome::Finished, summary))
+}
+
+/// Rewrite a point's `config.toml` and `summary.json` for `config` (a kept or reclassified
+/// summary), atomically.
+fn write_summary(dir: &Path, config: &Config, summary: &RunSummary) -> Result<(), String> {
+    let json = serde_json::to_string_pretty(summary).expect("summary serialises");
+    write_atomic(&dir.join("config.toml"), describe_config(config).as_bytes())
+        .and_then(|()| write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes()))
+        .map_err(|e| format!("{}: {e}", dir.display()))
 }
 
 /// Measured cost per particle-step on one core of the 2-core reference machine

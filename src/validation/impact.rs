@@ -84,6 +84,40 @@ impl ImpactSetup {
         }
     }
 
+    /// Positions and velocities at the start, the first disk moving towards the wall, whose
+    /// point of contact lies at `(0, −wall_offset)`, or towards its partner, the pair's
+    /// centre of mass at rest at the origin: the gap `speed · dt · (2 + phase)` before the
+    /// touch. `run_impact` and the LAMMPS cross-check start from this state.
+    pub fn initial_state(&self, wall_offset: f64) -> (Vec<Vec2>, Vec<Vec2>) {
+        let dt = self.config.time_step();
+        let v_n = self.speed;
+        let v_t = v_n * self.angle_deg.to_radians().tan();
+        let gap = v_n * dt * (2.0 + self.phase);
+        let radius = 0.5 * self.config.system.disk_diameter;
+        let ((s1, _), (s2, _)) = self.disks();
+        let share = self.share();
+        match self.target {
+            Target::Wall => {
+                let y = -(wall_offset - radius) + gap;
+                (vec![Vec2::new(0.0, y)], vec![Vec2::new(v_t, -v_n)])
+            }
+            Target::Disk => {
+                // For equal disks: ±½ of the gap and of the velocities.
+                let distance = 0.5 * (s1 + s2) + gap;
+                (
+                    vec![
+                        Vec2::new(0.0, share * distance),
+                        Vec2::new(0.0, -(1.0 - share) * distance),
+                    ],
+                    vec![
+                        Vec2::new(share * v_t, -share * v_n),
+                        Vec2::new(-(1.0 - share) * v_t, (1.0 - share) * v_n),
+                    ],
+                )
+            }
+        }
+    }
+
     /// The normal law of the contact, as the reference solvers see it.
     pub fn normal_contact(&self) -> super::reference::NormalContact {
         let params = match self.target {
@@ -166,27 +200,7 @@ pub fn run_impact(setup: &ImpactSetup) -> ImpactOutcome {
     let ((s1, _), (s2, m2)) = setup.disks();
     let contact_distance = 0.5 * (s1 + s2);
     let share = setup.share();
-    let (positions, velocities) = match setup.target {
-        Target::Wall => {
-            let y = -(FLAT_WALL_RADIUS - radius) + gap;
-            (vec![Vec2::new(0.0, y)], vec![Vec2::new(v_t, -v_n)])
-        }
-        Target::Disk => {
-            // The centre of mass at rest at the origin (for equal disks: ±½ of the gap and of
-            // the velocities).
-            let distance = contact_distance + gap;
-            (
-                vec![
-                    Vec2::new(0.0, share * distance),
-                    Vec2::new(0.0, -(1.0 - share) * distance),
-                ],
-                vec![
-                    Vec2::new(share * v_t, -share * v_n),
-                    Vec2::new(-(1.0 - share) * v_t, (1.0 - share) * v_n),
-                ],
-            )
-        }
-    };
+    let (positions, velocities) = setup.initial_state(FLAT_WALL_RADIUS);
     config.system.disks = positions.len();
     let mut disks = Disks::at_rest(positions, sigma, config.system.disk_mass);
     if setup.target == Target::Disk {

@@ -125,24 +125,19 @@ pub fn lammps_impact(
     let ((s1, _), (s2, m2)) = setup.disks();
     let contact_distance = 0.5 * (s1 + s2);
     let share = setup.share();
-    let (target, y0, vx, vy) = match (setup.target, wall) {
-        (Target::Wall, LammpsWall::Plane) => ("wall", radius + gap, v_t, -v_n),
-        (Target::Wall, LammpsWall::Container) => {
-            ("region", -(CONTAINER_RADIUS - radius) + gap, v_t, -v_n)
-        }
-        (Target::Disk, _) => (
-            "pair",
-            share * (contact_distance + gap),
-            share * v_t,
-            -share * v_n,
-        ),
+    // The state run_impact starts from; the plane y = 0 is a wall at offset 0.
+    let (target, offset) = match (setup.target, wall) {
+        (Target::Wall, LammpsWall::Plane) => ("wall", 0.0),
+        (Target::Wall, LammpsWall::Container) => ("region", CONTAINER_RADIUS),
+        (Target::Disk, _) => ("pair", 0.0),
     };
-    // Disk 2 of a pair as run_impact places it, and the pair coefficients' factor.
-    let (y2, vx2, vy2) = (
-        -(1.0 - share) * (contact_distance + gap),
-        -(1.0 - share) * v_t,
-        (1.0 - share) * v_n,
-    );
+    let (positions, velocities) = setup.initial_state(offset);
+    let (y0, vx, vy) = (positions[0].y, velocities[0].x, velocities[0].y);
+    // Disk 2 of a pair (unused at the wall), and the pair coefficients' factor.
+    let (y2, vx2, vy2) = match positions.get(1) {
+        Some(p) => (p.y, velocities[1].x, velocities[1].y),
+        None => (0.0, 0.0, 0.0),
+    };
     let r_eff = 0.25 * s1 * s2 / contact_distance;
     let pk = 1.0 / (contact_distance * r_eff).sqrt();
     std::fs::create_dir_all(work).map_err(|e| format!("{}: {e}", work.display()))?;
