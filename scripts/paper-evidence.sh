@@ -3,7 +3,11 @@
 # dt = t_c/50 unless a file varies it, three seeds), in the order the verdicts need it, then the
 # verdict tables under the three classification rules.
 #
-#   scripts/paper-evidence.sh [JOBS]
+#   scripts/paper-evidence.sh [JOBS] [SWEEP...]
+#
+# With SWEEP names (validation/paper/SWEEP.toml) only those run, in that order; two copies of
+# the script with JOBS = 1 on different sweeps keep both cores busy when a sweep has a single
+# point.
 #
 # Finished points are kept and interrupted ones continue from their checkpoints (every 10
 # cycles), so the script can be stopped (Ctrl-C, SIGTERM) and started again at any time. The
@@ -17,8 +21,14 @@ if [ -z "${SWIRL:-}" ]; then
     SWIRL=target/release/swirl
 fi
 out=reports/paper/paper
-sweeps="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum convergence
-        dry-disordered wet-long dry-snapshots"
+all="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum convergence
+     dry-disordered wet-long dry-snapshots"
+shift $(( $# > 0 ? 1 : 0 ))
+sweeps=${*:-$all}
+rules() {
+    "$SWIRL" sensitivity "$@" --cutoffs 1.2 --windows 0.03,0.07 --min-neighbors 3 \
+        --hexagonal-min-neighbors 3,6 --square-exactly-four false,true
+}
 status=0
 for name in $sweeps; do
     # Each sweep's output is appended to its folder's run.log, which is committed with it.
@@ -26,13 +36,16 @@ for name in $sweeps; do
     "$SWIRL" sweep "validation/paper/$name.toml" --fidelity paper --jobs "$jobs" \
         --checkpoint-every 10 --out "$out/$name" 2>&1 | tee -a "$out/$name/run.log" || status=1
     "$SWIRL" plot "$out/$name" 2>&1 | tee -a "$out/$name/run.log" || status=1
+    # The sweep's points under every rule, kept in its folder: the frames they are computed
+    # from stay in the points' folders, which are not committed.
+    rules "$out/$name" --out "$out/$name/rules" 2>&1 | tee -a "$out/$name/run.log" || status=1
 done
+[ "$sweeps" = "$all" ] || exit $status
 # Every finished point under the default rule and the earlier ±0.03 and ±0.07 rules (and the
 # five mixtures of their parts): reports/paper/paper/rules/{README.md,points.csv,states.csv}.
 dirs=()
 for name in $sweeps; do
     [ -f "$out/$name/results.csv" ] && dirs+=("$out/$name")
 done
-"$SWIRL" sensitivity "${dirs[@]}" --cutoffs 1.2 --windows 0.03,0.07 --min-neighbors 3 \
-    --hexagonal-min-neighbors 3,6 --square-exactly-four false,true --out "$out/rules" || status=1
+rules "${dirs[@]}" --out "$out/rules" || status=1
 exit $status
