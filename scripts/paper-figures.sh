@@ -3,7 +3,11 @@
 # classification sensitivity table, and nothing else. Finished points are kept, so running
 # the script again after an interruption only runs what is missing.
 #
-#   scripts/paper-figures.sh [quick|paper] [JOBS]
+#   scripts/paper-figures.sh [quick|paper] [JOBS] [PRESET...]
+#
+# With PRESET names (validation/paper/PRESET.toml) only those run. Each sweep's points under
+# the default rule and the earlier ±0.03 and ±0.07 rules (and their mixtures) go to its
+# folder's rules/, from the points' frames, which are not committed.
 #
 # quick: about an hour on 2 cores; paper: the paper's protocol, about 95 core-hours (use
 # `swirl sweep --slurm` on a cluster for that, see README.md). Outputs: reports/paper/FIDELITY/.
@@ -16,14 +20,18 @@ if [ -z "${SWIRL:-}" ]; then
     SWIRL=target/release/swirl
 fi
 out=reports/paper/$fidelity
-presets="dry-diagram wet-diagram dry-damping wet-damping dry-snapshots wet-snapshots dry-filling seeds"
+all="dry-diagram wet-diagram dry-damping wet-damping dry-snapshots wet-snapshots dry-filling seeds"
+shift $(( $# > 1 ? 2 : $# ))
+presets=${*:-$all}
 status=0
 for name in $presets; do
     "$SWIRL" sweep "validation/paper/$name.toml" --fidelity "$fidelity" --jobs "$jobs" \
         --checkpoint-every 2 --out "$out/$name" || status=1
-done
-for name in $presets; do
     "$SWIRL" plot "$out/$name" || status=1
+    "$SWIRL" sensitivity "$out/$name" --cutoffs 1.2 --windows 0.03,0.07 --min-neighbors 3 \
+        --hexagonal-min-neighbors 3,6 --square-exactly-four false,true \
+        --out "$out/$name/rules" || status=1
 done
+[ "$presets" = "$all" ] || exit $status
 "$SWIRL" sensitivity "$out"/dry-* "$out"/wet-* --out "$out/sensitivity" || status=1
 exit $status
