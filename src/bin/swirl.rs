@@ -359,10 +359,22 @@ struct AnalyzeArgs {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
     /// Print the radial profile in this many rings of equal width from the container's
-    /// centre to its wall (disks, area fraction, f_hex, f_sq, mean speed) instead of the
-    /// per-disk rows; needs the container in the comment line, as swirl writes it.
+    /// centre to its wall (disks, area fraction, f_hex, f_sq, mean speed, mean speed left after
+    /// the best rigid motion of all disks) instead of the per-disk rows; needs the container in the
+    /// comment line, as swirl writes it, unless `--about cluster`.
     #[arg(long, value_name = "RINGS", value_parser = clap::value_parser!(u32).range(1..=1000))]
     radial: Option<u32>,
+    /// Centre of the radial profile: the container's (`container`), or the disks' centroid
+    /// out to the farthest disk (`cluster`: a cluster's core against its surface).
+    #[arg(long, value_enum, default_value_t = RadialCentre::Container, requires = "radial")]
+    about: RadialCentre,
+}
+
+/// Where `swirl analyze --radial` measures from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum RadialCentre {
+    Container,
+    Cluster,
 }
 
 /// `--cycles N`: a whole number of drive cycles, at least one.
@@ -574,13 +586,20 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
     let radial = match args.radial {
         None => None,
         Some(rings) => {
-            let (centre, radius) = snapshot.container.ok_or_else(|| {
-                format!(
-                    "{}: --radial needs the container's centre and radius in the comment line \
-                     (container_centre=\"x y\" container_radius=R, as swirl writes them)",
-                    args.file.display()
-                )
-            })?;
+            let (centre, radius) = match args.about {
+                RadialCentre::Cluster => swirl::analysis::radial::cluster_circle(
+                    &snapshot.positions,
+                    config.system.disk_diameter,
+                ),
+                RadialCentre::Container => snapshot.container.ok_or_else(|| {
+                    format!(
+                        "{}: --radial needs the container's centre and radius in the comment \
+                         line (container_centre=\"x y\" container_radius=R, as swirl writes \
+                         them), or --about cluster",
+                        args.file.display()
+                    )
+                })?,
+            };
             Some(swirl::analysis::radial::radial_profile(
                 &snapshot.positions,
                 snapshot.velocities.as_deref(),
@@ -617,7 +636,7 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
                     serde_json::json!({
                         "r_inner": r.r_inner, "r_outer": r.r_outer, "disks": r.disks,
                         "area_fraction": r.area_fraction, "f_hex": r.f_hex, "f_sq": r.f_sq,
-                        "mean_speed": r.mean_speed,
+                        "mean_speed": r.mean_speed, "non_rigid_speed": r.non_rigid_speed,
                     })
                 })
                 .collect();
@@ -641,21 +660,23 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
             head.and_then(|_| {
                 writeln!(
                     out,
-                    "r_inner,r_outer,disks,area_fraction,f_hex,f_sq,mean_speed"
+                    "r_inner,r_outer,disks,area_fraction,f_hex,f_sq,mean_speed,non_rigid_speed"
                 )
             })
             .and_then(|_| {
                 rings.iter().try_for_each(|r| {
                     writeln!(
                         out,
-                        "{:.4},{:.4},{},{:.4},{:.4},{:.4},{}",
+                        "{:.4},{:.4},{},{:.4},{:.4},{:.4},{},{}",
                         r.r_inner,
                         r.r_outer,
                         r.disks,
                         r.area_fraction,
                         r.f_hex,
                         r.f_sq,
-                        r.mean_speed.map_or(String::new(), |v| format!("{v:.6}"))
+                        r.mean_speed.map_or(String::new(), |v| format!("{v:.6}")),
+                        r.non_rigid_speed
+                            .map_or(String::new(), |v| format!("{v:.6}"))
                     )
                 })
             })

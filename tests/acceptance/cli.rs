@@ -105,9 +105,9 @@ fn run_writes_summary_series_snapshots_and_config() {
         .map(|r| r["f_hex"].as_f64().unwrap() * r["disks"].as_f64().unwrap())
         .sum();
     assert!((hex_in_rings - hex as f64).abs() < 1e-9);
-    assert!(rings
-        .iter()
-        .all(|r| r["mean_speed"].is_number() || r["disks"] == 0));
+    assert!(rings.iter().all(
+        |r| r["mean_speed"].is_number() && r["non_rigid_speed"].is_number() || r["disks"] == 0
+    ));
     let text = swirl(&["analyze", "--radial", "5", snapshot.to_str().unwrap()]);
     // Two comment lines, the header and one row per ring.
     assert_eq!(
@@ -120,6 +120,29 @@ fn run_writes_summary_series_snapshots_and_config() {
     let refused = swirl(&["analyze", "--radial", "3", plain.to_str().unwrap()]);
     assert!(!refused.status.success());
     assert!(String::from_utf8_lossy(&refused.stderr).contains("container"));
+    // About the cluster it needs no container: both disks fall in the rings.
+    let about = swirl(&[
+        "analyze",
+        "--radial",
+        "3",
+        "--about",
+        "cluster",
+        "--json",
+        plain.to_str().unwrap(),
+    ]);
+    assert!(
+        about.status.success(),
+        "{}",
+        String::from_utf8_lossy(&about.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&about.stdout).unwrap();
+    let disks: u64 = doc["radial"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["disks"].as_u64().unwrap())
+        .sum();
+    assert_eq!(disks, 2);
     let _ = std::fs::remove_dir_all(out);
     let _ = std::fs::remove_dir_all(again);
 }
