@@ -22,7 +22,7 @@ if [ -z "${SWIRL:-}" ]; then
 fi
 out=reports/paper/paper
 all="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum convergence
-     dry-disordered wet-long dry-snapshots"
+     dry-disordered wet-long dry-snapshots wet-readings-weak"
 shift $(( $# > 0 ? 1 : 0 ))
 sweeps=${*:-$all}
 rules() {

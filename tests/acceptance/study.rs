@@ -335,3 +335,36 @@ fn a_new_classification_reclassifies_finished_points_from_their_frames() {
     assert!(summary.contains("\"classified_from_frames\": true"));
     assert!(summary.contains("\"window\": 0.02"));
 }
+
+/// Every sweep file of the paper (`validation/paper/*.toml`) parses, and every one of its points
+/// at both fidelities is a valid configuration: a broken preset is found here, not hours into
+/// a study.
+#[test]
+fn every_paper_sweep_file_plans_valid_points_at_both_fidelities() {
+    use swirl::config::Config;
+    use swirl::study::sweep_file::{Fidelity, SweepFile};
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/validation/paper");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 16, "{} sweep files", files.len());
+    for path in &files {
+        let origin = path.display().to_string();
+        let file = SweepFile::parse(&std::fs::read_to_string(path).unwrap(), &origin).unwrap();
+        for fidelity in [Fidelity::Quick, Fidelity::Paper] {
+            let plan = file.plan(fidelity);
+            assert!(!plan.points.is_empty(), "{origin}: no points");
+            for point in &plan.points {
+                let config = Config::default()
+                    .with_overrides(&point.sets)
+                    .unwrap_or_else(|e| panic!("{origin}, {}: {e}", point.name));
+                config
+                    .validate()
+                    .unwrap_or_else(|e| panic!("{origin}, {}: {e}", point.name));
+            }
+        }
+    }
+}
