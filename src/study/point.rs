@@ -110,10 +110,16 @@ fn write_summary(dir: &Path, config: &Config, summary: &RunSummary) -> Result<()
         .map_err(|e| format!("{}: {e}", dir.display()))
 }
 
-/// Measured cost per particle-step on one core of the 2-core reference machine
-/// (`reports/performance.md`), dry and wet, for the estimate printed before a sweep.
-pub const NS_PER_PARTICLE_STEP_DRY: f64 = 9.0;
-pub const NS_PER_PARTICLE_STEP_WET: f64 = 26.0;
+/// Cost per particle-step of a sweep point on the 2-core reference machine, dry and wet, for
+/// the estimate printed before a sweep: the median wall time per particle-step of the
+/// paper-fidelity points in `reports/paper/paper/*/results.csv` (23 dry, 21 wet), run two at a
+/// time on the two cores. The quartiles are 10–19 ns dry and 45–73 ns wet: a frozen dry
+/// state costs less, a dense wet cluster (550 contacts and as many bridges) more. The force
+/// kernels alone run faster (`reports/performance.md`: 7–9 ns on the dry benchmark states,
+/// 26–30 ns on the wet cluster, one process on a quiet core),
+/// so these, not those, are what a study should plan with.
+pub const NS_PER_PARTICLE_STEP_DRY: f64 = 12.5;
+pub const NS_PER_PARTICLE_STEP_WET: f64 = 51.0;
 
 /// Estimated core-hours of running `configs` to their end.
 pub fn estimated_core_hours(configs: &[&Config]) -> f64 {
@@ -194,6 +200,9 @@ mod tests {
     fn the_estimate_is_particle_steps_times_the_measured_rate() {
         let c = Config::default();
         let hours = estimated_core_hours(&[&c]);
-        assert_eq!(hours, particle_steps(&c) * 9e-9 / 3600.0);
+        assert_eq!(
+            hours,
+            particle_steps(&c) * NS_PER_PARTICLE_STEP_DRY * 1e-9 / 3600.0
+        );
     }
 }
