@@ -12,7 +12,11 @@
 # Finished points are kept and interrupted ones continue from their checkpoints (every 10
 # cycles), so the script can be stopped (Ctrl-C, SIGTERM) and started again at any time. The
 # whole list is about 25 core-hours on the 2-core reference machine; each sweep prints its
-# estimate before it starts.
+# estimate before it starts. The points' small files (summary, checkpoint, snapshots) are
+# committed, so a fresh checkout keeps what is finished; the first four sweeps (dry-maximum,
+# wet-maximum, wet-readings, wet-snapshots) ran before that and would run again in full.
+# A sweep's rule tables (its rules/ folder) are rewritten only where every point's frames
+# are here; the frames are not committed.
 set -uo pipefail
 jobs=${1:-$(nproc)}
 cd "$(dirname "$0")/.."
@@ -29,6 +33,13 @@ rules() {
     "$SWIRL" sensitivity "$@" --cutoffs 1.2 --windows 0.03,0.07 --min-neighbors 3 \
         --hexagonal-min-neighbors 3,6 --square-exactly-four false,true
 }
+# The points of sweep folder $1 whose frames are not here (a fresh checkout has the points'
+# summaries, not their frames): their rule tables are kept as committed, not rewritten.
+frames_missing() {
+    tail -n +2 "$1/results.csv" 2>/dev/null | cut -d, -f2 | while read -r point; do
+        [ -s "$1/points/$point/frames.txt" ] || echo "$point"
+    done
+}
 status=0
 for name in $sweeps; do
     # Each sweep's output is appended to its folder's run.log, which is committed with it.
@@ -38,14 +49,23 @@ for name in $sweeps; do
     "$SWIRL" plot "$out/$name" 2>&1 | tee -a "$out/$name/run.log" || status=1
     # The sweep's points under every rule, kept in its folder: the frames they are computed
     # from stay in the points' folders, which are not committed.
-    rules "$out/$name" --out "$out/$name/rules" 2>&1 | tee -a "$out/$name/run.log" || status=1
+    if [ -z "$(frames_missing "$out/$name")" ]; then
+        rules "$out/$name" --out "$out/$name/rules" 2>&1 | tee -a "$out/$name/run.log" || status=1
+    else
+        echo "keeping $out/$name/rules: some points' frames are not here"
+    fi
 done
 [ "$sweeps" = "$all" ] || exit $status
 # Every finished point under the default rule and the earlier ±0.03 and ±0.07 rules (and the
 # five mixtures of their parts): reports/paper/paper/rules/{README.md,points.csv,states.csv}.
 dirs=()
 for name in $sweeps; do
-    [ -f "$out/$name/results.csv" ] && dirs+=("$out/$name")
+    [ -f "$out/$name/results.csv" ] || continue
+    if [ -n "$(frames_missing "$out/$name")" ]; then
+        echo "keeping $out/rules: $name's frames are not all here"
+        exit $status
+    fi
+    dirs+=("$out/$name")
 done
 rules "${dirs[@]}" --out "$out/rules" || status=1
 exit $status
