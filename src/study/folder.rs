@@ -284,7 +284,15 @@ fn snapshot_panel(
         }
         tiles.push(line);
     }
-    let labels: Vec<String> = rows.iter().map(|r| point_label(&r.point)).collect();
+    // Rows of one state point with several seeds say which seed they are.
+    let several_seeds = rows.windows(2).any(|w| w[0].seed != w[1].seed);
+    let labels: Vec<String> = rows
+        .iter()
+        .map(|r| match several_seeds {
+            true => format!("{}, seed {}", point_label(&r.point), r.seed),
+            false => point_label(&r.point),
+        })
+        .collect();
     let svg = crate::study::plot::snapshot_panel_svg(
         title,
         &crate::study::plot::fidelity_line(rows),

@@ -368,3 +368,29 @@ fn every_paper_sweep_file_plans_valid_points_at_both_fidelities() {
         }
     }
 }
+
+/// A snapshot panel draws a row per point and seed, each at the figure's cycles, and a state
+/// point run with several seeds says which seed each row is.
+#[test]
+fn a_snapshot_panel_labels_the_seeds_of_one_state_point() {
+    let dir = scratch("snapshot-panel");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("panel.toml");
+    std::fs::write(
+        &file,
+        "title = \"Tiny snapshot panel\"\nseeds = [1, 2]\npoints = [{ A = 2 }]\n\
+         [set]\nN = 60\nP = 8\n\"output.snapshot_cycles\" = [1, 2]\n\
+         [quick]\ncycles = 2\naverage_fraction = 0.5\n\
+         [plot]\nkind = \"snapshots\"\ncycles = [1, 2]\n",
+    )
+    .unwrap();
+    let out = dir.join("sweep");
+    let (f, o) = (file.to_str().unwrap(), out.to_str().unwrap());
+    ok(&swirl(&["sweep", f, "--fidelity", "quick", "--out", o]));
+    ok(&swirl(&["plot", o]));
+    let svg = std::fs::read_to_string(out.join("snapshots.svg")).unwrap();
+    // Two rows of two snapshots each.
+    assert_eq!(svg.matches("<image").count(), 4);
+    assert!(svg.contains("A = 2, seed 1") && svg.contains("A = 2, seed 2"));
+    let _ = std::fs::remove_dir_all(dir);
+}
