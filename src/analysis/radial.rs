@@ -32,24 +32,26 @@ pub struct Ring {
 /// `V` (their mean velocity) and the angular velocity `Ω` about their centroid `c`,
 /// `Ω = Σ (x − c) × (v − V) / Σ |x − c|²`. Returns `(c, V, Ω)`.
 pub fn rigid_motion(positions: &[Vec2], velocities: &[Vec2]) -> (Vec2, Vec2, f64) {
-    let n = positions.len().max(1) as f64;
-    let centroid = positions.iter().fold(Vec2::zeros(), |a, p| a + p) / n;
-    let mean = velocities.iter().fold(Vec2::zeros(), |a, v| a + v) / n;
+    let (centroid, translation) = (mean(positions), mean(velocities));
     let (mut moment, mut inertia) = (0.0, 0.0);
     for (x, v) in positions.iter().zip(velocities) {
-        let (r, u) = (x - centroid, v - mean);
+        let (r, u) = (x - centroid, v - translation);
         moment += r.x * u.y - r.y * u.x;
         inertia += r.norm_squared();
     }
     let omega = if inertia > 0.0 { moment / inertia } else { 0.0 };
-    (centroid, mean, omega)
+    (centroid, translation, omega)
+}
+
+/// The mean of `vectors` (zero for none).
+fn mean(vectors: &[Vec2]) -> Vec2 {
+    vectors.iter().fold(Vec2::zeros(), |a, v| a + v) / vectors.len().max(1) as f64
 }
 
 /// The disks' centroid and the radius of the smallest circle about it that holds every disk
 /// whole: the centre and radius of a profile of a cluster rather than of the container.
 pub fn cluster_circle(positions: &[Vec2], sigma: f64) -> (Vec2, f64) {
-    let n = positions.len().max(1) as f64;
-    let centroid = positions.iter().fold(Vec2::zeros(), |a, p| a + p) / n;
+    let centroid = mean(positions);
     let reach = positions
         .iter()
         .map(|p| (p - centroid).norm())
