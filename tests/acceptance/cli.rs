@@ -83,20 +83,7 @@ fn run_writes_summary_series_snapshots_and_config() {
     // The radial profile: every disk in one of the rings, the order fractions per ring
     // adding up to the whole snapshot's.
     let snapshot = out.join("snapshot-cycle-0002.xyz");
-    let radial = swirl(&[
-        "analyze",
-        "--radial",
-        "5",
-        "--json",
-        snapshot.to_str().unwrap(),
-    ]);
-    assert!(
-        radial.status.success(),
-        "{}",
-        String::from_utf8_lossy(&radial.stderr)
-    );
-    let doc: serde_json::Value = serde_json::from_slice(&radial.stdout).unwrap();
-    let rings = doc["radial"].as_array().unwrap();
+    let rings = radial_rings(&["--radial", "5", snapshot.to_str().unwrap()]);
     assert_eq!(rings.len(), 5);
     let disks: u64 = rings.iter().map(|r| r["disks"].as_u64().unwrap()).sum();
     assert_eq!(disks, 250);
@@ -121,30 +108,25 @@ fn run_writes_summary_series_snapshots_and_config() {
     assert!(!refused.status.success());
     assert!(String::from_utf8_lossy(&refused.stderr).contains("container"));
     // About the cluster it needs no container: both disks fall in the rings.
-    let about = swirl(&[
-        "analyze",
+    let about = radial_rings(&[
         "--radial",
         "3",
         "--about",
         "cluster",
-        "--json",
         plain.to_str().unwrap(),
     ]);
-    assert!(
-        about.status.success(),
-        "{}",
-        String::from_utf8_lossy(&about.stderr)
-    );
-    let doc: serde_json::Value = serde_json::from_slice(&about.stdout).unwrap();
-    let disks: u64 = doc["radial"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r["disks"].as_u64().unwrap())
-        .sum();
+    let disks: u64 = about.iter().map(|r| r["disks"].as_u64().unwrap()).sum();
     assert_eq!(disks, 2);
     let _ = std::fs::remove_dir_all(out);
     let _ = std::fs::remove_dir_all(again);
+}
+
+/// The rings of `swirl analyze --json ARGS`, which must succeed.
+fn radial_rings(args: &[&str]) -> Vec<serde_json::Value> {
+    let o = swirl(&[&["analyze", "--json"], args].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    doc["radial"].as_array().unwrap().clone()
 }
 
 #[test]
