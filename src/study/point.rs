@@ -13,7 +13,7 @@
 use crate::config::Config;
 use crate::io::atomic::write_atomic;
 use crate::protocol::checkpoint;
-use crate::protocol::run::RunSummary;
+use crate::protocol::run::{RunProgress, RunSummary};
 use crate::protocol::run_folder::{describe_config, random_start, run_in_folder};
 use crate::study::{particle_steps, passed_health_of, reclassify, same_dynamics};
 use std::fs;
@@ -50,42 +50,13 @@ pub fn run_point(
     stop: &AtomicBool,
     resume_hint: &str,
 ) -> Result<(PointOutcome, RunSummary), String> {
-    if let Ok(text) = fs::read_to_string(dir.join("summary.json")) {
-        if let Ok(summary) = serde_json::from_str::<RunSummary>(&text) {
-            if summary.config == *config {
-                return Ok((PointOutcome::Kept, summary));
-            }
-            if summary.config.order == config.order
-                && same_dynamics(&summary.config, config)
-                && passed_health_of(config, &summary.extremes)
-            {
-                let kept = RunSummary {
-                    config: config.clone(),
-                    ..summary
-                };
-                write_summary(dir, config, &kept)?;
-                return Ok((PointOutcome::Kept, kept));
-            }
-            let frames = fs::read_to_string(dir.join("frames.txt")).unwrap_or_default();
-            if let Some(new) = reclassify(&summary, config, &frames) {
-                write_summary(dir, config, &new)?;
-                return Ok((PointOutcome::Reclassified, new));
-            }
+    if let Some(finished) = finished_summary(config, dir) {
+        if finished.rewrite {
+            write_summary(dir, config, &finished.summary)?;
         }
+        return Ok((finished.outcome, finished.summary));
     }
-    let resumed = fs::read(dir.join(checkpoint::FILE_NAME))
-        .ok()
-        .and_then(|b| checkpoint::decode(&b).ok())
-        .filter(|p| {
-            p.config.order == config.order
-                && same_dynamics(&p.config, config)
-                && passed_health_of(config, &p.extremes)
-        })
-        .map(|mut p| {
-            p.config = config.clone();
-            p
-        });
-    let progress = match resumed {
+    let progress = match resumable_checkpoint(config, dir) {
         Some(p) => p,
         None => random_start(config)?,
     };
@@ -99,6 +70,72 @@ pub fn run_point(
         true,
     )?;
     Ok((PointOutcome::Finished, summary))
+}
+
+/// The share of the run of `config` that is still to do in `dir`, for the estimate printed
+/// before a sweep: 0 for a point that is kept or reclassified, the part after its checkpoint
+/// for one that continues, 1 for one that starts. The same decisions as [`run_point`].
+pub fn remaining_share(config: &Config, dir: &Path) -> f64 {
+    if finished_summary(config, dir).is_some() {
+        return 0.0;
+    }
+    match resumable_checkpoint(config, dir) {
+        Some(p) => 1.0 - p.world.step as f64 / p.total_steps().max(1) as f64,
+        None => 1.0,
+    }
+}
+
+fn read_summary(dir: &Path) -> Option<RunSummary> {
+    let text = fs::read_to_string(dir.join("summary.json")).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// A finished point's summary for `config`.
+struct Finished {
+    outcome: PointOutcome,
+    summary: RunSummary,
+    /// The summary on disk names another configuration and is to be rewritten.
+    rewrite: bool,
+}
+
+/// The summary of `config` from the point's finished run, kept or reclassified from its
+/// frames; `None` when the point has to run.
+fn finished_summary(config: &Config, dir: &Path) -> Option<Finished> {
+    let summary = read_summary(dir)?;
+    let finished = |outcome, summary, rewrite| Finished {
+        outcome,
+        summary,
+        rewrite,
+    };
+    if summary.config == *config {
+        return Some(finished(PointOutcome::Kept, summary, false));
+    }
+    if summary.config.order == config.order
+        && same_dynamics(&summary.config, config)
+        && passed_health_of(config, &summary.extremes)
+    {
+        let kept = RunSummary {
+            config: config.clone(),
+            ..summary
+        };
+        return Some(finished(PointOutcome::Kept, kept, true));
+    }
+    let frames = fs::read_to_string(dir.join("frames.txt")).unwrap_or_default();
+    reclassify(&summary, config, &frames).map(|new| finished(PointOutcome::Reclassified, new, true))
+}
+
+/// The point's checkpoint when it was written for the dynamics of `config`, ready to
+/// continue under `config`.
+fn resumable_checkpoint(config: &Config, dir: &Path) -> Option<RunProgress> {
+    let bytes = fs::read(dir.join(checkpoint::FILE_NAME)).ok()?;
+    let mut progress = checkpoint::decode(&bytes).ok()?;
+    let fits = progress.config.order == config.order
+        && same_dynamics(&progress.config, config)
+        && passed_health_of(config, &progress.extremes);
+    fits.then(|| {
+        progress.config = config.clone();
+        progress
+    })
 }
 
 /// Rewrite a point's `config.toml` and `summary.json` for `config` (a kept or reclassified
@@ -193,6 +230,40 @@ mod tests {
         config.numerics.max_overlap = 0.999 * deepest;
         let again = run_point(&config, &dir, None, &stop, "again");
         assert!(again.is_err(), "{:?}", again.map(|r| (r.0, r.1.extremes)));
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn the_share_left_is_one_for_a_new_point_its_rest_after_a_checkpoint_and_none_when_done() {
+        let dir = std::env::temp_dir().join(format!("swirl-point-left-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let mut config = Config::default();
+        config.system.disks = 20;
+        config.protocol.cycles = 1;
+        config.drive.period = 2.0;
+        config.drive.amplitude = 0.2;
+        assert_eq!(remaining_share(&config, &dir), 1.0);
+        // A checkpoint a quarter of the way (only its step counter matters here).
+        let mut progress = random_start(&config).unwrap();
+        progress.world.step = progress.total_steps() / 4;
+        let done = progress.world.step as f64 / progress.total_steps() as f64;
+        fs::write(
+            dir.join(checkpoint::FILE_NAME),
+            checkpoint::encode(&progress),
+        )
+        .unwrap();
+        assert_eq!(remaining_share(&config, &dir), 1.0 - done);
+        // Another trajectory's checkpoint is not continued: the point starts again.
+        let mut other = config.clone();
+        other.drive.amplitude = 0.3;
+        assert_eq!(remaining_share(&other, &dir), 1.0);
+        fs::remove_file(dir.join(checkpoint::FILE_NAME)).unwrap();
+        run_point(&config, &dir, None, &AtomicBool::new(false), "again").unwrap();
+        assert_eq!(remaining_share(&config, &dir), 0.0);
+        let mut reclassified = config.clone();
+        reclassified.order.window = 0.05;
+        assert_eq!(remaining_share(&reclassified, &dir), 0.0, "no new run");
         let _ = fs::remove_dir_all(&dir);
     }
 

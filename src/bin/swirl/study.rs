@@ -12,7 +12,7 @@ use std::sync::{Arc, Mutex};
 use swirl::config::Config;
 use swirl::io::atomic::write_atomic;
 use swirl::study::point::{
-    estimated_core_hours, NS_PER_PARTICLE_STEP_DRY, NS_PER_PARTICLE_STEP_WET,
+    estimated_core_hours, remaining_share, NS_PER_PARTICLE_STEP_DRY, NS_PER_PARTICLE_STEP_WET,
 };
 use swirl::study::{self, folder, Plan, SweepFile};
 
@@ -72,9 +72,18 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
         .sum();
     let wet = chosen.iter().filter(|&&i| configs[i].capillary.wet).count();
     let chosen_configs: Vec<&Config> = chosen.iter().map(|&i| &configs[i]).collect();
+    // What is left after the finished points and the checkpoints already in the folder.
+    let left: f64 = chosen
+        .iter()
+        .map(|&i| {
+            let dir = args.out.join("points").join(&plan.points[i].name);
+            estimated_core_hours(&[&configs[i]]) * remaining_share(&configs[i], &dir)
+        })
+        .sum();
     eprintln!(
         "{}: {} of {} points at {} fidelity, {:.2e} particle-steps (about {:.2} core-hours \
-         at {} ns per dry and {} ns per wet particle-step; {wet} wet)",
+         at {} ns per dry and {} ns per wet particle-step; {wet} wet), about {:.2} of them \
+         still to run",
         plan.title,
         chosen.len(),
         plan.points.len(),
@@ -83,6 +92,7 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
         estimated_core_hours(&chosen_configs),
         NS_PER_PARTICLE_STEP_DRY,
         NS_PER_PARTICLE_STEP_WET,
+        left,
     );
 
     let stop = Arc::new(AtomicBool::new(false));
