@@ -11,7 +11,7 @@
 #
 # Finished points are kept and interrupted ones continue from their checkpoints (every 10
 # cycles), so the script can be stopped (Ctrl-C, SIGTERM) and started again at any time. The
-# whole list is about 25 core-hours on the 2-core reference machine; each sweep prints its
+# whole list is about 29 core-hours on the 2-core reference machine; each sweep prints its
 # estimate before it starts. The points' small files (summary, checkpoint, snapshots) are
 # committed, so a fresh checkout keeps what is finished; the first four sweeps (dry-maximum,
 # wet-maximum, wet-readings, wet-snapshots) ran before that and would run again in full.
@@ -26,7 +26,7 @@ if [ -z "${SWIRL:-}" ]; then
 fi
 out=reports/paper/paper
 all="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum convergence
-     dry-disordered wet-long dry-snapshots wet-readings-weak"
+     dry-disordered wet-long dry-snapshots wet-readings-weak wet-damping-paper"
 shift $(( $# > 0 ? 1 : 0 ))
 sweeps=${*:-$all}
 rules() {
