@@ -4,7 +4,10 @@
 # verdict tables under the three classification rules.
 #
 #   scripts/paper-evidence.sh [JOBS] [SWEEP...]
+#   scripts/paper-evidence.sh --estimate [SWEEP...]   # what each costs and what is left; runs nothing
 #
+# (The estimate counts the first four sweeps below in full: their results.csv is committed,
+# their points are not, so they would run again.)
 # With SWEEP names (validation/paper/SWEEP.toml) only those run, in that order; two copies of
 # the script with JOBS = 1 on different sweeps keep both cores busy when a sweep has a single
 # point.
@@ -18,7 +21,6 @@
 # A sweep's rule tables (its rules/ folder) are rewritten only where every point's frames
 # are here; the frames are not committed.
 set -uo pipefail
-jobs=${1:-$(nproc)}
 cd "$(dirname "$0")/.."
 if [ -z "${SWIRL:-}" ]; then
     cargo build --release --quiet || exit 1
@@ -27,6 +29,16 @@ fi
 out=reports/paper/paper
 all="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum convergence
      dry-disordered wet-long dry-snapshots wet-readings-weak wet-damping-paper"
+if [ "${1:-}" = "--estimate" ]; then
+    shift
+    for name in ${*:-$all}; do
+        "$SWIRL" sweep "validation/paper/$name.toml" --fidelity paper --estimate --out "$out/$name" ||
+            exit 1
+    done | tee /dev/stderr | sed -n 's/.*still to run (about \([0-9.]*\) core-hours)$/\1/p' |
+        awk '{ left += $1 } END { printf "still to run in all: about %.1f core-hours\n", left }'
+    exit
+fi
+jobs=${1:-$(nproc)}
 shift $(( $# > 0 ? 1 : 0 ))
 sweeps=${*:-$all}
 rules() {

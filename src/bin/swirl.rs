@@ -160,6 +160,10 @@ struct SweepArgs {
     /// DIR/results-shard-K-of-N.csv, which `swirl merge DIR` joins.
     #[arg(long, value_name = "K/N", value_parser = swirl::study::Shard::parse)]
     shard: Option<swirl::study::Shard>,
+    /// Do not run: print what the sweep costs and how much of it is still to run in DIR (its
+    /// finished points and checkpoints taken off), and write nothing.
+    #[arg(long, conflicts_with = "slurm")]
+    estimate: bool,
     /// Do not run: write DIR/sweep.sbatch, a Slurm job array of TASKS shards of this sweep.
     #[arg(long, value_name = "TASKS", value_parser = clap::value_parser!(u64).range(1..))]
     slurm: Option<u64>,

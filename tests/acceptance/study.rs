@@ -82,6 +82,42 @@ fn shards_merged_equal_the_local_sweep() {
 }
 
 #[test]
+fn the_estimate_writes_nothing_and_takes_off_what_is_finished() {
+    let dir = scratch("estimate");
+    let d = dir.to_str().unwrap();
+    let before = ok(&swirl(&[
+        "sweep",
+        TINY,
+        "--fidelity",
+        "quick",
+        "--estimate",
+        "--out",
+        d,
+    ]));
+    assert!(!dir.exists(), "an estimate creates no folder");
+    let total = |text: &str, after: &str| -> f64 {
+        let rest = &text[text.find(after).unwrap_or_else(|| panic!("{text}")) + after.len()..];
+        rest.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    assert!(before.contains("6 of 6 points"), "{before}");
+    let whole = total(&before, "fidelity, ");
+    assert!(whole > 0.0);
+    assert_eq!(total(&before, "wet), "), whole, "nothing has run yet");
+    ok(&swirl(&["sweep", TINY, "--fidelity", "quick", "--out", d]));
+    let after = ok(&swirl(&[
+        "sweep",
+        TINY,
+        "--fidelity",
+        "quick",
+        "--estimate",
+        "--out",
+        d,
+    ]));
+    assert_eq!(total(&after, "fidelity, "), whole);
+    assert_eq!(total(&after, "wet), "), 0.0, "{after}");
+}
+
+#[test]
 fn merge_names_missing_points_and_refuses_another_sweep() {
     let partial = scratch("partial");
     let d = partial.to_str().unwrap();

@@ -51,17 +51,6 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
             effective_config(&args.config, &p.sets).map_err(|e| format!("point {}: {e}", p.name))
         })
         .collect::<Result<_, _>>()?;
-    let io_err = |e: std::io::Error| format!("{}: {e}", args.out.display());
-    fs::create_dir_all(&args.out).map_err(io_err)?;
-    folder::claim_folder(&args.out, &plan)?;
-    if let (Some(path), Some(_)) = (&args.file, &file) {
-        let text = fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        write_atomic(&args.out.join("sweep.toml"), &text).map_err(io_err)?;
-    }
-    if let Some(tasks) = args.slurm {
-        return write_slurm_script(&args, tasks);
-    }
-
     let chosen: Vec<usize> = match args.shard {
         Some(shard) => plan.shard(shard).iter().map(|p| p.index).collect(),
         None => (0..plan.points.len()).collect(),
@@ -73,17 +62,18 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
     let wet = chosen.iter().filter(|&&i| configs[i].capillary.wet).count();
     let chosen_configs: Vec<&Config> = chosen.iter().map(|&i| &configs[i]).collect();
     // What is left after the finished points and the checkpoints already in the folder.
-    let left: f64 = chosen
-        .iter()
-        .map(|&i| {
-            let dir = args.out.join("points").join(&plan.points[i].name);
-            estimated_core_hours(&[&configs[i]]) * remaining_share(&configs[i], &dir)
-        })
-        .sum();
-    eprintln!(
+    let (left_steps, left_hours) = chosen.iter().fold((0.0, 0.0), |(steps, hours), &i| {
+        let dir = args.out.join("points").join(&plan.points[i].name);
+        let share = remaining_share(&configs[i], &dir);
+        (
+            steps + study::particle_steps(&configs[i]) * share,
+            hours + estimated_core_hours(&[&configs[i]]) * share,
+        )
+    });
+    let estimate = format!(
         "{}: {} of {} points at {} fidelity, {:.2e} particle-steps (about {:.2} core-hours \
-         at {} ns per dry and {} ns per wet particle-step; {wet} wet), about {:.2} of them \
-         still to run",
+         at {} ns per dry and {} ns per wet particle-step; {wet} wet), {:.2e} of them still to \
+         run (about {:.2} core-hours)",
         plan.title,
         chosen.len(),
         plan.points.len(),
@@ -92,9 +82,26 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
         estimated_core_hours(&chosen_configs),
         NS_PER_PARTICLE_STEP_DRY,
         NS_PER_PARTICLE_STEP_WET,
-        left,
+        left_steps,
+        left_hours,
     );
+    if args.estimate {
+        println!("{estimate}");
+        return Ok(());
+    }
+    eprintln!("{estimate}");
 
+    let io_err = |e: std::io::Error| format!("{}: {e}", args.out.display());
+    fs::create_dir_all(&args.out).map_err(io_err)?;
+    folder::claim_folder(&args.out, &plan)?;
+    if let (Some(path), Some(_)) = (&args.file, &file) {
+        let text = fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        write_atomic(&args.out.join("sweep.toml"), &text).map_err(io_err)?;
+    }
+
+    if let Some(tasks) = args.slurm {
+        return write_slurm_script(&args, tasks);
+    }
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(signal, Arc::clone(&stop))
