@@ -14,7 +14,7 @@
 #
 # Finished points are kept and interrupted ones continue from their checkpoints (every 10
 # cycles), so the script can be stopped (Ctrl-C, SIGTERM) and started again at any time. The
-# whole list is about 33 core-hours on the 2-core reference machine; each sweep prints its
+# whole list is about 34 core-hours on the 2-core reference machine; each sweep prints its
 # estimate before it starts. The points' small files (summary, checkpoint, snapshots) are
 # committed, so a fresh checkout keeps what is finished; the first four sweeps (dry-maximum,
 # wet-maximum, wet-readings, wet-snapshots) ran before that and would run again in full.
@@ -28,7 +28,7 @@ if [ -z "${SWIRL:-}" ]; then
 fi
 out=reports/paper/paper
 all="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum convergence
-     dry-disordered wet-long dry-snapshots wet-readings-weak wet-damping-paper"
+     dry-disordered wet-long dry-snapshots wet-readings-weak wet-damping-paper dry-at-wet-maximum"
 if [ "${1:-}" = "--estimate" ]; then
     shift
     for name in ${*:-$all}; do
