@@ -48,8 +48,15 @@ pub fn render_png(
     // Text at 8 pixels per glyph, scaled with the picture (2× at the default 800 pixels).
     let text_scale = (size / 400).max(1);
     let line_height = (10 * text_scale) as f32;
-    let top =
-        caption.lines.len() as f32 * line_height + if caption.lines.is_empty() { 0.0 } else { 4.0 };
+    // A caption line wider than the picture wraps at its commas (or spaces), so that the end
+    // of a long state point (its seed) is never cut off.
+    let columns = (size.saturating_sub(12) / (8 * text_scale)).max(1) as usize;
+    let lines: Vec<String> = caption
+        .lines
+        .iter()
+        .flat_map(|line| wrap(&spelled(line), columns))
+        .collect();
+    let top = lines.len() as f32 * line_height + if lines.is_empty() { 0.0 } else { 4.0 };
     let bottom = if caption.legend {
         line_height + 6.0
     } else {
@@ -110,7 +117,7 @@ pub fn render_png(
         pixmap.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
     }
 
-    for (k, line) in caption.lines.iter().enumerate() {
+    for (k, line) in lines.iter().enumerate() {
         let y = 2.0 + k as f32 * line_height;
         draw_text(&mut pixmap, 6.0, y, line, text_scale, (0, 0, 0));
     }
@@ -316,8 +323,7 @@ fn draw_text(
     paint.set_color_rgba8(rgb.0, rgb.1, rgb.2, 255);
     let s = scale as f32;
     let mut left = x;
-    // The font's γ reads like a v: spell it.
-    for c in text.replace('γ', "gamma").chars() {
+    for c in spelled(text).chars() {
         // Bit k of row r is the pixel in column k (the least significant bit is leftmost).
         for (row, bits) in glyph(c).iter().enumerate() {
             for col in 0..8 {
@@ -335,6 +341,31 @@ fn draw_text(
     left
 }
 
+/// The text as the bitmap font draws it: its γ reads like a v, so it is spelled.
+fn spelled(text: &str) -> String {
+    text.replace('γ', "gamma")
+}
+
+/// `line` broken into lines of at most `columns` characters, after a comma where it can be
+/// and after a space otherwise; a word longer than a line is left whole.
+fn wrap(line: &str, columns: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = line.trim_end();
+    while rest.chars().count() > columns {
+        let head: String = rest.chars().take(columns + 1).collect();
+        let cut = head
+            .rfind(", ")
+            .map(|i| i + 1)
+            .or_else(|| head.rfind(' '))
+            .filter(|&i| i > 0);
+        let Some(cut) = cut else { break };
+        out.push(rest[..cut].trim_end().to_string());
+        rest = rest[cut..].trim_start();
+    }
+    out.push(rest.to_string());
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -345,6 +376,18 @@ mod tests {
         assert_eq!(glyph(' '), [0; 8]);
         assert_ne!(glyph('γ'), glyph('?'));
         assert_eq!(glyph('€'), glyph('?'));
+    }
+
+    #[test]
+    fn a_long_caption_wraps_after_a_comma_and_keeps_every_character() {
+        let label = "wet, N = 250, A = 7, P = 120, gamma_b = 0.1, seed 3";
+        let lines = wrap(label, 49);
+        assert_eq!(lines, ["wet, N = 250, A = 7, P = 120, gamma_b = 0.1,", "seed 3"]);
+        assert!(lines.iter().all(|l| l.chars().count() <= 49));
+        assert_eq!(wrap("t/P = 100   f_hex = 0.016", 49), ["t/P = 100   f_hex = 0.016"]);
+        // No comma within the line: a space; no space either: the word whole.
+        assert_eq!(wrap("aaa bbb ccc", 8), ["aaa bbb", "ccc"]);
+        assert_eq!(wrap("abcdefghij", 4), ["abcdefghij"]);
     }
 
     #[test]
