@@ -382,9 +382,15 @@ mod tests {
     fn a_long_caption_wraps_after_a_comma_and_keeps_every_character() {
         let label = "wet, N = 250, A = 7, P = 120, gamma_b = 0.1, seed 3";
         let lines = wrap(label, 49);
-        assert_eq!(lines, ["wet, N = 250, A = 7, P = 120, gamma_b = 0.1,", "seed 3"]);
+        assert_eq!(
+            lines,
+            ["wet, N = 250, A = 7, P = 120, gamma_b = 0.1,", "seed 3"]
+        );
         assert!(lines.iter().all(|l| l.chars().count() <= 49));
-        assert_eq!(wrap("t/P = 100   f_hex = 0.016", 49), ["t/P = 100   f_hex = 0.016"]);
+        assert_eq!(
+            wrap("t/P = 100   f_hex = 0.016", 49),
+            ["t/P = 100   f_hex = 0.016"]
+        );
         // No comma within the line: a space; no space either: the word whole.
         assert_eq!(wrap("aaa bbb ccc", 8), ["aaa bbb", "ccc"]);
         assert_eq!(wrap("abcdefghij", 4), ["abcdefghij"]);
