@@ -18,7 +18,7 @@ use crate::protocol::run_folder::{describe_config, random_start, run_in_folder};
 use crate::study::{particle_steps, passed_health_of, reclassify, same_dynamics};
 use std::fs;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// What happened to a point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,6 +55,13 @@ pub fn run_point(
             write_summary(dir, config, &finished.summary)?;
         }
         return Ok((finished.outcome, finished.summary));
+    }
+    // A point whose turn comes after the stop signal is left as it is (no folder, or its
+    // checkpoint untouched), rather than begun for one step and checkpointed.
+    if stop.load(Ordering::Relaxed) {
+        return Err(format!(
+            "not started: the sweep was stopped first; to run it: {resume_hint}"
+        ));
     }
     let progress = match resumable_checkpoint(config, dir) {
         Some(p) => p,
@@ -197,6 +204,33 @@ mod tests {
         let (third, re) = run_point(&config, &dir, None, &stop, "again").unwrap();
         assert_eq!(third, PointOutcome::Reclassified);
         assert_eq!(re.checksum, ran.checksum, "the trajectory is not rerun");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    /// After the stop signal a finished point is still kept, but a point still to run is
+    /// not begun: no folder, no checkpoint, and an error that says how to go on.
+    #[test]
+    fn after_a_stop_a_point_still_to_run_is_not_begun() {
+        let dir = std::env::temp_dir().join(format!("swirl-point-stop-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        let mut config = Config::default();
+        config.system.disks = 20;
+        config.protocol.cycles = 1;
+        config.drive.period = 2.0;
+        config.drive.amplitude = 0.2;
+        let stop = AtomicBool::new(false);
+        let (_, ran) = run_point(&config, &dir, None, &stop, "again").unwrap();
+        stop.store(true, Ordering::Relaxed);
+        let (kept, summary) = run_point(&config, &dir, None, &stop, "again").unwrap();
+        assert_eq!(kept, PointOutcome::Kept);
+        assert_eq!(summary.checksum, ran.checksum);
+        let fresh = dir.join("fresh");
+        let err = run_point(&config, &fresh, None, &stop, "run it again").unwrap_err();
+        assert!(
+            err.contains("not started") && err.contains("run it again"),
+            "{err}"
+        );
+        assert!(!fresh.exists(), "nothing is written for a point not begun");
         let _ = fs::remove_dir_all(&dir);
     }
 
