@@ -185,15 +185,21 @@ pub fn estimated_core_hours(configs: &[&Config]) -> f64 {
 mod tests {
     use super::*;
 
-    #[test]
-    fn a_finished_point_is_kept_and_one_with_a_new_classifier_is_reclassified() {
-        let dir = std::env::temp_dir().join(format!("swirl-point-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
+    /// A one-cycle point of 20 gently driven disks: a fraction of a second to run.
+    fn small_point() -> Config {
         let mut config = Config::default();
         config.system.disks = 20;
         config.protocol.cycles = 1;
         config.drive.period = 2.0;
         config.drive.amplitude = 0.2;
+        config
+    }
+
+    #[test]
+    fn a_finished_point_is_kept_and_one_with_a_new_classifier_is_reclassified() {
+        let dir = std::env::temp_dir().join(format!("swirl-point-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        let mut config = small_point();
         let stop = AtomicBool::new(false);
         let (first, ran) = run_point(&config, &dir, None, &stop, "again").unwrap();
         assert_eq!(first, PointOutcome::Finished);
@@ -213,11 +219,7 @@ mod tests {
     fn after_a_stop_a_point_still_to_run_is_not_begun() {
         let dir = std::env::temp_dir().join(format!("swirl-point-stop-{}", std::process::id()));
         let _ = fs::remove_dir_all(&dir);
-        let mut config = Config::default();
-        config.system.disks = 20;
-        config.protocol.cycles = 1;
-        config.drive.period = 2.0;
-        config.drive.amplitude = 0.2;
+        let config = small_point();
         let stop = AtomicBool::new(false);
         let (_, ran) = run_point(&config, &dir, None, &stop, "again").unwrap();
         stop.store(true, Ordering::Relaxed);
@@ -272,11 +274,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("swirl-point-left-{}", std::process::id()));
         let _ = fs::remove_dir_all(&dir);
         fs::create_dir_all(&dir).unwrap();
-        let mut config = Config::default();
-        config.system.disks = 20;
-        config.protocol.cycles = 1;
-        config.drive.period = 2.0;
-        config.drive.amplitude = 0.2;
+        let config = small_point();
         assert_eq!(remaining_share(&config, &dir), 1.0);
         // A checkpoint a quarter of the way (only its step counter matters here).
         let mut progress = random_start(&config).unwrap();
