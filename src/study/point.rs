@@ -76,6 +76,15 @@ pub fn run_point(
         resume_hint,
         true,
     )?;
+    // The summary now stands for the point; its last checkpoint (some cycles before the end,
+    // for this configuration only) can no longer be resumed by anything.
+    let stale = dir.join(checkpoint::FILE_NAME);
+    match fs::remove_file(&stale) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(format!("{}: {e}", stale.display()))
+        }
+        _ => {}
+    }
     Ok((PointOutcome::Finished, summary))
 }
 
@@ -210,6 +219,21 @@ mod tests {
         let (third, re) = run_point(&config, &dir, None, &stop, "again").unwrap();
         assert_eq!(third, PointOutcome::Reclassified);
         assert_eq!(re.checksum, ran.checksum, "the trajectory is not rerun");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    /// A point that ran to its end keeps its summary, not the checkpoint it wrote on the way.
+    #[test]
+    fn a_finished_point_leaves_no_checkpoint() {
+        let dir = std::env::temp_dir().join(format!("swirl-point-done-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        let mut config = small_point();
+        config.protocol.cycles = 2;
+        let stop = AtomicBool::new(false);
+        let (outcome, _) = run_point(&config, &dir, Some(1), &stop, "again").unwrap();
+        assert_eq!(outcome, PointOutcome::Finished);
+        assert!(dir.join("summary.json").exists());
+        assert!(!dir.join(checkpoint::FILE_NAME).exists());
         let _ = fs::remove_dir_all(&dir);
     }
 
