@@ -3,9 +3,10 @@
 # asked for (all three by default):
 #   valgrind  - instruction-count benches (iai-callgrind), with iai-callgrind-runner, the
 #               runner binary matching the iai-callgrind crate version
+#   callgrind - valgrind alone, for the regression gate (scripts/instruction-gate.sh)
 #   lammps    - the peer engine of benches/lammps/compare.sh and of the physics cross-check
 #               (tests/acceptance/lammps.rs, swirl cross-check)
-# Usage: scripts/install-bench-tools.sh [valgrind] [lammps]   (uses sudo when not root)
+# Usage: scripts/install-bench-tools.sh [valgrind] [callgrind] [lammps]   (sudo when not root)
 set -euo pipefail
 want=("$@")
 [ ${#want[@]} -eq 0 ] && want=(valgrind lammps)
@@ -14,9 +15,9 @@ if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
 packages=()
 for tool in "${want[@]}"; do
     case "$tool" in
-        valgrind) command -v valgrind >/dev/null || packages+=(valgrind) ;;
+        valgrind | callgrind) command -v valgrind >/dev/null || packages+=(valgrind) ;;
         lammps) command -v lmp >/dev/null || packages+=(lammps) ;;
-        *) echo "unknown tool '$tool' (valgrind or lammps)" >&2; exit 2 ;;
+        *) echo "unknown tool '$tool' (valgrind, callgrind or lammps)" >&2; exit 2 ;;
     esac
 done
 if [ ${#packages[@]} -gt 0 ]; then

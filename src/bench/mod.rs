@@ -30,8 +30,24 @@ pub struct BenchReport {
     /// Candidate pairs in the Verlet list at the end.
     pub candidate_pairs: usize,
     pub neighbor_rebuilds: u64,
-    /// Nanoseconds per particle-step of each stage, from the timed pass.
-    pub split_ns_per_particle_step: StageSplit,
+    /// Nanoseconds per particle-step of each stage, from the timed pass (`None` when the
+    /// pass was left out, as for instruction counts).
+    pub split_ns_per_particle_step: Option<StageSplit>,
+    /// What the pair law's lanes hold, averaged over the steps of the plain pass.
+    pub lanes: LaneMix,
+}
+
+/// The pair pass's work per step, averaged: candidates, the lanes within reach, and of
+/// those the contacts, the sliding contacts and first touches (the lanes that need the
+/// law's extra divisions) and the bridged pairs that do not touch.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct LaneMix {
+    pub candidates: f64,
+    pub within_reach: f64,
+    pub contacts: f64,
+    pub sliding: f64,
+    pub first_touches: f64,
+    pub bridged_apart: f64,
 }
 
 /// Per-stage cost in nanoseconds per particle-step.
@@ -49,8 +65,15 @@ impl StageSplit {
     }
 }
 
-/// Step `world` for `steps` steps twice (plain, then timed by stage) from the same state.
-pub fn bench(system: &str, world: &World, stepper: &Stepper, steps: u64) -> BenchReport {
+/// Step `world` for `steps` steps twice (plain, then, with `split`, timed by stage) from the
+/// same state.
+pub fn bench(
+    system: &str,
+    world: &World,
+    stepper: &Stepper,
+    steps: u64,
+    split: bool,
+) -> BenchReport {
     let n = world.disks.len();
     let particle_steps = (steps as f64 * n as f64).max(1.0);
 
@@ -59,22 +82,52 @@ pub fn bench(system: &str, world: &World, stepper: &Stepper, steps: u64) -> Benc
     let rebuilds_before = plain.verlet.rebuilds;
     let mut contacts = 0u64;
     let mut touching = 0u64;
+    let mut mix = [0u64; 5];
     let started = Instant::now();
     for _ in 0..steps {
         plain.step(&mut plain_world);
-        contacts += plain.stats.contacts as u64;
-        touching += (2 * plain.stats.contacts + plain.stats.wall_contacts) as u64;
+        let s = &plain.stats;
+        contacts += s.contacts as u64;
+        touching += (2 * s.contacts + s.wall_contacts) as u64;
+        let lanes = plain.pair_lanes();
+        let counts = [
+            plain_world.pairs.entries.len(),
+            lanes.within_reach,
+            s.sliding,
+            s.contacts_made,
+            lanes.bridged_apart,
+        ];
+        for (m, c) in mix.iter_mut().zip(counts) {
+            *m += c as u64;
+        }
     }
     let wall = started.elapsed().as_secs_f64();
-
-    let mut timed_world = world.clone();
-    let mut timed = stepper.clone();
-    let mut times = StageTimes::default();
-    for _ in 0..steps {
-        timed.step_timed(&mut timed_world, &mut times);
-    }
-    let per = |d: std::time::Duration| d.as_secs_f64() * 1e9 / particle_steps;
     let steps_f = (steps as f64).max(1.0);
+    let mean = |k: usize| mix[k] as f64 / steps_f;
+    let lanes = LaneMix {
+        candidates: mean(0),
+        within_reach: mean(1),
+        contacts: contacts as f64 / steps_f,
+        sliding: mean(2),
+        first_touches: mean(3),
+        bridged_apart: mean(4),
+    };
+
+    let per = |d: std::time::Duration| d.as_secs_f64() * 1e9 / particle_steps;
+    let split = split.then(|| {
+        let mut timed_world = world.clone();
+        let mut timed = stepper.clone();
+        let mut times = StageTimes::default();
+        for _ in 0..steps {
+            timed.step_timed(&mut timed_world, &mut times);
+        }
+        StageSplit {
+            neighbor_search: per(times.neighbors),
+            pair_forces: per(times.pairs),
+            wall_and_drive: per(times.wall_and_drive),
+            integration: per(times.integration),
+        }
+    });
     BenchReport {
         system: system.to_owned(),
         disks: n,
@@ -86,32 +139,40 @@ pub fn bench(system: &str, world: &World, stepper: &Stepper, steps: u64) -> Benc
         mean_pair_contacts: contacts as f64 / steps_f,
         candidate_pairs: plain_world.pairs.entries.len(),
         neighbor_rebuilds: plain.verlet.rebuilds - rebuilds_before,
-        split_ns_per_particle_step: StageSplit {
-            neighbor_search: per(times.neighbors),
-            pair_forces: per(times.pairs),
-            wall_and_drive: per(times.wall_and_drive),
-            integration: per(times.integration),
-        },
+        split_ns_per_particle_step: split,
+        lanes,
     }
 }
 
 impl BenchReport {
     /// The human-readable form.
     pub fn table(&self) -> String {
-        let s = &self.split_ns_per_particle_step;
-        let total = s.total().max(1e-300);
-        let line = |name: &str, v: f64| {
+        let line = |name: &str, v: f64, total: f64| {
             format!(
                 "  {name:<16} {v:8.2} ns/particle-step  ({:4.1} %)\n",
-                100.0 * v / total
+                100.0 * v / total.max(1e-300)
             )
         };
+        let split = match &self.split_ns_per_particle_step {
+            Some(s) => format!(
+                "time split (timed pass, {:.2} ns/particle-step in all):\n{}{}{}{}",
+                s.total(),
+                line("neighbour search", s.neighbor_search, s.total()),
+                line("pair forces", s.pair_forces, s.total()),
+                line("wall and drive", s.wall_and_drive, s.total()),
+                line("integration", s.integration, s.total()),
+            ),
+            None => "time split: not measured (--no-split)\n".to_owned(),
+        };
+        let m = &self.lanes;
+        let share = |x: f64| 100.0 * x / m.within_reach.max(1e-300);
         format!(
             "{}: {} disks, {} steps in {:.3} s\n\
              {:.2} ns per particle-step, {:.0} steps per second\n\
              mean contacts per disk {:.3} (pair contacts per step {:.1}), {} candidate pairs, \
              {} neighbour rebuilds\n\
-             time split (timed pass, {:.2} ns/particle-step in all):\n{}{}{}{}",
+             pair lanes per step: {:.1} candidates, {:.1} within reach; of those {:.1} % \
+             touching, {:.1} % sliding, {:.2} % first touches, {:.1} % bridged apart\n{}",
             self.system,
             self.disks,
             self.steps,
@@ -122,11 +183,13 @@ impl BenchReport {
             self.mean_pair_contacts,
             self.candidate_pairs,
             self.neighbor_rebuilds,
-            s.total(),
-            line("neighbour search", s.neighbor_search),
-            line("pair forces", s.pair_forces),
-            line("wall and drive", s.wall_and_drive),
-            line("integration", s.integration),
+            m.candidates,
+            m.within_reach,
+            share(m.contacts),
+            share(m.sliding),
+            share(m.first_touches),
+            share(m.bridged_apart),
+            split,
         )
     }
 }

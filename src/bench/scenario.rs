@@ -1,7 +1,7 @@
 //! The standard systems of the benchmarks, built by the same code that the tests check
 //! (`tests/acceptance/scenario.rs`), so a bench measures the system its name promises.
 //!
-//! All four have the default 250 disks:
+//! All five have the default 250 disks:
 //! - [`Scenario::RandomStart`]: the default dry state point (A = 7, P = 120) from its random
 //!   start (seed 1); the disks are still, contacts are rare.
 //! - [`Scenario::Clustered`]: the same after [`CLUSTER_CYCLES`] drive cycles, when a dense
@@ -15,6 +15,9 @@
 //!   and settled for [`PILE_SETTLE_TIME`] time units with a bottom drag of
 //!   [`PILE_BOTTOM_DAMPING`]: a contact-dense static pile, about 3 contacts per disk, where
 //!   the pair law sets the cost.
+//! - [`Scenario::WetMaximum`]: wet disks at the paper's wet maximum (A = 9.5, P = 55) after
+//!   [`WET_MAXIMUM_CYCLES`] cycles, when the bridged cluster has formed: about 3.5 contacts
+//!   and 2 bridges per disk, the state of the wet diagram's most ordered points.
 
 use crate::config::Config;
 use crate::engine::state::World;
@@ -25,6 +28,11 @@ use std::path::Path;
 
 /// Drive cycles before the clustered and wet states are taken.
 pub const CLUSTER_CYCLES: u64 = 2;
+/// Drive cycles before the wet maximum's state is taken (its contacts and bridges have
+/// levelled off by then: 434 contacts and 476 bridges at t/P = 3, 443 and 490 at t/P = 4).
+pub const WET_MAXIMUM_CYCLES: u64 = 3;
+/// The paper's wet maximum: amplitude and period.
+pub const WET_MAXIMUM: (f64, f64) = (9.5, 55.0);
 /// Body acceleration pressing the pile against the wall (along −x).
 pub const PILE_ACCELERATION: f64 = 10.0;
 /// Bottom drag while the pile settles and after (it only damps; the pile is at rest).
@@ -39,14 +47,16 @@ pub enum Scenario {
     Clustered,
     WetCluster,
     PressedPile,
+    WetMaximum,
 }
 
 impl Scenario {
-    pub const ALL: [Scenario; 4] = [
+    pub const ALL: [Scenario; 5] = [
         Scenario::RandomStart,
         Scenario::Clustered,
         Scenario::WetCluster,
         Scenario::PressedPile,
+        Scenario::WetMaximum,
     ];
 
     /// Short name used by benches, `swirl bench --scenario` and reports.
@@ -56,6 +66,7 @@ impl Scenario {
             Scenario::Clustered => "clustered",
             Scenario::WetCluster => "wet-cluster",
             Scenario::PressedPile => "pressed-pile",
+            Scenario::WetMaximum => "wet-maximum",
         }
     }
 
@@ -74,6 +85,10 @@ impl Scenario {
                 config.bottom.damping = PILE_BOTTOM_DAMPING;
                 config.external.acceleration = [-PILE_ACCELERATION, 0.0];
             }
+            Scenario::WetMaximum => {
+                config.capillary.wet = true;
+                (config.drive.amplitude, config.drive.period) = WET_MAXIMUM;
+            }
         }
         config
     }
@@ -85,6 +100,7 @@ impl Scenario {
             Scenario::RandomStart => 0,
             Scenario::Clustered | Scenario::WetCluster => CLUSTER_CYCLES * config.steps_per_cycle(),
             Scenario::PressedPile => (PILE_SETTLE_TIME / config.time_step()).round() as u64,
+            Scenario::WetMaximum => WET_MAXIMUM_CYCLES * config.steps_per_cycle(),
         }
     }
 

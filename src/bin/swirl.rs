@@ -233,7 +233,7 @@ struct BenchArgs {
     #[command(flatten)]
     config: ConfigArgs,
     /// One of the benchmark scenarios (src/bench/scenario.rs): random-start, clustered,
-    /// wet-cluster, pressed-pile. Without it (and without --init): the configured state point
+    /// wet-cluster, pressed-pile, wet-maximum. Without it (and without --init): the configured state point
     /// from its random start.
     #[arg(long, conflicts_with = "init")]
     scenario: Option<String>,
@@ -260,6 +260,10 @@ struct BenchArgs {
     /// Also write the starting state as a LAMMPS data file (for benches/lammps/compare.sh).
     #[arg(long, value_name = "FILE")]
     lammps_data: Option<PathBuf>,
+    /// Leave out the second, timed pass that splits the time by stage: the run is then the
+    /// plain steps alone (scripts/instruction-gate.sh counts their instructions).
+    #[arg(long)]
+    no_split: bool,
 }
 
 #[derive(Args)]
@@ -832,7 +836,7 @@ fn bench(args: BenchArgs) -> Result<(), String> {
         )
         .map_err(|e| format!("{}: {e}", path.display()))?;
     }
-    let report = swirl::bench::bench(&system, &world, &stepper, args.steps);
+    let report = swirl::bench::bench(&system, &world, &stepper, args.steps, !args.no_split);
     print_report(args.json, &report, report.table());
     Ok(())
 }

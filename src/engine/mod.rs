@@ -5,6 +5,7 @@ pub mod checksum;
 pub mod contact;
 pub mod forces;
 pub mod history;
+pub mod lanes;
 pub mod neighbors;
 pub mod state;
 pub mod stats;

@@ -179,6 +179,11 @@ impl Stepper {
         self.stats = stats;
     }
 
+    /// What the last pair pass's lanes held (for `swirl bench`).
+    pub fn pair_lanes(&self) -> crate::engine::forces::pair_pass::LaneCounts {
+        self.pair_pass.lane_counts()
+    }
+
     /// The per-disk pass after the pairs: the wall, the bottom drag and the body force,
     /// disk by disk (`forces/disk_pass.rs`). Completes the step statistics.
     pub fn disk_forces(&mut self, world: &mut World, mode: HistoryMode) {

@@ -349,6 +349,13 @@ fn bench_prints_speed_contacts_and_the_stage_split_as_json() {
         );
     }
     let split = &v["split_ns_per_particle_step"];
+    assert!(
+        v["lanes"]["within_reach"]
+            .as_f64()
+            .is_some_and(|x| x >= 0.0),
+        "lanes: {}",
+        v["lanes"]
+    );
     for key in [
         "neighbor_search",
         "pair_forces",

@@ -59,8 +59,8 @@ fn effective_radius_reading_of_the_hertz_factor_is_sqrt_delta_r_eff() {
         let lammps = if wall { c.wall_model() } else { c.pair_model() };
         let g = resting_contact(delta, wall);
         let before = ContactMemory::default();
-        let f_paper = paper.evaluate_exact(&g, before, DT).force_x;
-        let f_lammps = lammps.evaluate_exact(&g, before, DT).force_x;
+        let f_paper = paper.evaluate(&g, before, DT).force_x;
+        let f_lammps = lammps.evaluate(&g, before, DT).force_x;
         assert_relative_eq!(f_paper, 1e6 * delta.powf(1.5), max_relative = 1e-14);
         assert_relative_eq!(f_lammps, ratio * f_paper, max_relative = 1e-14);
         // Both springs and both dashpots carry the factor: the tangential force too.
@@ -68,8 +68,8 @@ fn effective_radius_reading_of_the_hertz_factor_is_sqrt_delta_r_eff() {
             shear_displacement: 1e-5,
             bridge: false,
         };
-        let t_paper = paper.evaluate_exact(&g, sheared, DT).force_y;
-        let t_lammps = lammps.evaluate_exact(&g, sheared, DT).force_y;
+        let t_paper = paper.evaluate(&g, sheared, DT).force_y;
+        let t_lammps = lammps.evaluate(&g, sheared, DT).force_y;
         assert_relative_eq!(t_lammps, ratio * t_paper, max_relative = 1e-14);
     }
     // The geometry builders give R_eff: R_i R_j/(R_i + R_j) for a pair, R_i at the wall.
@@ -93,8 +93,8 @@ fn total_friction_load_makes_a_resting_bridged_contact_frictionless() {
     c.capillary.friction_load = FrictionLoad::Total;
     let total = c.pair_model();
     let mu = c.particle.friction;
-    let e = elastic.evaluate_exact(&g, bridged, DT);
-    let t = total.evaluate_exact(&g, bridged, DT);
+    let e = elastic.evaluate(&g, bridged, DT);
+    let t = total.evaluate(&g, bridged, DT);
     // The normal force on i is F_n − C ≈ 0 under both readings.
     assert!(e.force_x.abs() < 1e-9 * strength && t.force_x == e.force_x);
     // Elastic load: the Coulomb limit is μ F_n = μ C, and the spring

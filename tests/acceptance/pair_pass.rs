@@ -135,8 +135,9 @@ fn reference_pass(
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
-    /// A jammed random packing of up to 300 disks with random velocities, spins and
-    /// histories: more than one batch of lanes, every branch of the law.
+    /// A jammed random packing of 20 to 300 disks with random velocities, spins and
+    /// histories: many groups of lanes and a partial last one, pairs in and out of reach,
+    /// every alternative of the law, disks of one size or of several.
     #[test]
     fn whole_pass_equals_the_plain_loop(
         seed_positions in prop::collection::vec((0.0..14.0f64, 0.0..14.0f64), 20..300),
@@ -147,6 +148,7 @@ proptest! {
         hertz in any::<bool>(),
         clamp in any::<bool>(),
         wet in any::<bool>(),
+        alike in any::<bool>(),
     ) {
         let laws = laws(hertz, clamp, wet);
         let positions: Vec<Vec2> = seed_positions.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
@@ -155,8 +157,12 @@ proptest! {
         for (i, motion) in seed_motion.iter().take(n).enumerate() {
             disks.velocity[i] = Vec2::new(motion.0, motion.1);
             disks.spin[i] = motion.2;
-            disks.diameter[i] = 0.9 + 0.2 * (i % 3) as f64 / 2.0;
-            disks.mass[i] = 1.0 + 0.5 * (i % 2) as f64;
+            // Disks of several sizes and masses, or all alike (the pass then splats the
+            // sizes and the effective mass instead of gathering them).
+            if !alike {
+                disks.diameter[i] = 0.9 + 0.2 * (i % 3) as f64 / 2.0;
+                disks.mass[i] = 1.0 + 0.5 * (i % 2) as f64;
+            }
         }
         let pairs = swirl::engine::neighbors::pairs_within_brute_force(&disks.position, 1.3 + laws.reach());
         let mut entries: Vec<PairEntry> = pairs

@@ -67,3 +67,16 @@ fn pressed_pile_is_a_static_contact_dense_packing() {
     assert!(left > 200, "{left} of 250 disks on the −x side");
     assert_eq!(stepper.stats.outside, 0);
 }
+
+#[test]
+fn wet_maximum_is_the_papers_wet_maximum() {
+    // Building it takes three drive cycles at P = 55 (about half a minute), so this checks
+    // what it is made of; `swirl bench --scenario wet-maximum` prints its contacts.
+    let config = Scenario::WetMaximum.config();
+    assert!(config.capillary.wet);
+    assert_eq!((config.drive.amplitude, config.drive.period), (9.5, 55.0));
+    assert_eq!(
+        Scenario::WetMaximum.preparation_steps(),
+        3 * config.steps_per_cycle()
+    );
+}

@@ -1,5 +1,7 @@
 //! Minimal capillary model: a hysteretic, constant-force liquid bridge between wet disks.
 
+use crate::engine::lanes::Real;
+
 /// Bridge parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BridgeLaw {
@@ -29,7 +31,7 @@ impl FrictionLoad {
     /// `N` from the elastic normal force `F_n` and the bridge's attraction `C` (0 without a
     /// bridge).
     #[inline(always)]
-    pub fn normal_load(self, elastic: f64, attraction: f64) -> f64 {
+    pub fn normal_load<R: Real>(self, elastic: R, attraction: R) -> R {
         match self {
             FrictionLoad::Elastic => elastic,
             FrictionLoad::Total => elastic - attraction,
@@ -39,11 +41,11 @@ impl FrictionLoad {
 
 /// The bridge force of one step and whether the bridge exists after it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BridgeOutcome {
+pub struct BridgeOutcome<R: Real = f64> {
     /// Attraction magnitude along the line of centres (the force on i is `−attraction · n`).
-    pub attraction: f64,
+    pub attraction: R,
     /// The bridge exists after this step.
-    pub bridge: bool,
+    pub bridge: R::Mask,
 }
 
 /// Bridge of a pair at surface gap `g = r − (σ_i + σ_j)/2` (negative in overlap).
@@ -51,11 +53,11 @@ pub struct BridgeOutcome {
 /// A bridge forms only at contact (`g < 0`); once formed it pulls with `C` during overlap and
 /// after separation until `g > r_crit`, when it ruptures and stays absent until the next
 /// contact. Two disks closer than `r_crit` that have not touched feel nothing.
-#[inline]
-pub fn bridge_force(law: &BridgeLaw, gap: f64, bridge_before: bool) -> BridgeOutcome {
-    let bridge = gap < 0.0 || (bridge_before && gap <= law.rupture_distance);
+#[inline(always)]
+pub fn bridge_force<R: Real>(law: &BridgeLaw, gap: R, bridge_before: R::Mask) -> BridgeOutcome<R> {
+    let bridge = gap.lt(R::splat(0.0)) | (bridge_before & gap.le(R::splat(law.rupture_distance)));
     BridgeOutcome {
-        attraction: if bridge { law.strength } else { 0.0 },
+        attraction: R::select(bridge, R::splat(law.strength), R::splat(0.0)),
         bridge,
     }
 }

@@ -8,9 +8,11 @@
 //! sits where j would be, so the same model serves both: `pair.rs` and `wall.rs` only build
 //! the [`ContactGeometry`].
 //!
-//! Adding a law: a file with its pure function, a field in [`ContactModel`] (an `Option`
-//! when only some contacts have it), and its term in `ContactModel::law`; the scalar pair
-//! law, the wall and the batched pair pass all call that one function.
+//! Adding a law: a file with its pure function, generic over
+//! [`crate::engine::lanes::Real`] and free of branches on the data, a field in
+//! [`ContactModel`] (an `Option` when only some contacts have it), and its term in
+//! [`ContactModel::evaluate`]; the scalar pair law, the wall and the pair pass all call that
+//! one function.
 
 pub mod bridge;
 pub mod drag;
@@ -27,8 +29,10 @@ pub use normal::{
     contact_factor, hertz_argument, normal_elastic_energy, normal_force, normal_stiffness,
     HertzScale, NormalLaw,
 };
-pub use pair::{pair_geometry, pair_interaction, PairHistory, PairKinematics, PairOutcome};
-pub(crate) use tangential::tangential;
+pub use pair::{
+    pair_geometry, pair_interaction, pair_sizes, sized_pair_geometry, PairHistory, PairKinematics,
+    PairOutcome, PairSizes,
+};
 pub use tangential::{is_first_step, slip_interval, tangential_force, TangentialOutcome};
 pub use wall::{
     can_touch_wall, wall_clearance_sq, wall_contact, wall_geometry, WallContact, WallKinematics,

@@ -1,6 +1,7 @@
 //! Normal force of a spring–dashpot contact, and the factor that makes it Hertzian.
 
 use super::SpringDashpot;
+use crate::engine::lanes::Real;
 use serde::{Deserialize, Serialize};
 
 /// Which normal force law. The paper's model is `hertz`, unclamped; `linear` is kept for
@@ -31,12 +32,12 @@ pub enum HertzScale {
 /// The argument of [`contact_factor`]'s square root under a reading of the Hertz factor:
 /// `δ/d` or `δ R_eff`.
 #[inline(always)]
-pub fn hertz_argument(
+pub fn hertz_argument<R: Real>(
     scale: HertzScale,
-    overlap: f64,
-    diameter: f64,
-    effective_radius: f64,
-) -> f64 {
+    overlap: R,
+    diameter: R,
+    effective_radius: R,
+) -> R {
     match scale {
         HertzScale::Diameter => overlap / diameter,
         HertzScale::EffectiveRadius => overlap * effective_radius,
@@ -47,10 +48,10 @@ pub fn hertz_argument(
 /// `δ/d`: `sqrt(δ/d)` for the Hertz law, 1 for the linear one. `d` is the contact's
 /// diameter (`(σ_i + σ_j)/2` for a pair, `σ_i` at the wall).
 #[inline(always)]
-pub fn contact_factor(law: NormalLaw, relative_overlap: f64) -> f64 {
+pub fn contact_factor<R: Real>(law: NormalLaw, relative_overlap: R) -> R {
     match law {
         NormalLaw::Hertz => relative_overlap.sqrt(),
-        NormalLaw::Linear => 1.0,
+        NormalLaw::Linear => R::splat(1.0),
     }
 }
 
@@ -58,19 +59,21 @@ pub fn contact_factor(law: NormalLaw, relative_overlap: f64) -> f64 {
 /// `F_n = f (k_n δ − γ_n m_eff u_n)`, with the factor `f` of [`contact_factor`], the
 /// overlap `δ > 0` and the normal relative velocity `u_n = (v_i − v_j)·n` (negative while
 /// the disks approach). Unclamped, the damping term can make `F_n` attractive at the end of
-/// a contact; with `clamp_normal` it is held at zero instead.
+/// a contact; with `clamp_normal` it is held at zero instead (`+0` for a force that is not
+/// positive, NaN included).
 #[inline(always)]
-pub fn normal_force(
+pub fn normal_force<R: Real>(
     law: &SpringDashpot,
-    contact_factor: f64,
-    overlap: f64,
-    normal_velocity: f64,
-    effective_mass: f64,
-) -> f64 {
+    contact_factor: R,
+    overlap: R,
+    normal_velocity: R,
+    effective_mass: R,
+) -> R {
     let force = contact_factor
-        * (law.normal_stiffness * overlap - law.normal_damping * effective_mass * normal_velocity);
+        * (R::splat(law.normal_stiffness) * overlap
+            - R::splat(law.normal_damping) * effective_mass * normal_velocity);
     if law.clamp_normal {
-        force.max(0.0)
+        force.positive_part()
     } else {
         force
     }

@@ -1,6 +1,7 @@
 //! Disk–disk contacts: the geometry of a pair, and the pair law (the contact model on it).
 
 use super::{ContactGeometry, ContactMemory, ContactModel};
+use crate::engine::lanes::Real;
 use crate::Vec2;
 use serde::{Deserialize, Serialize};
 
@@ -49,40 +50,94 @@ pub struct PairKinematics {
     pub effective_mass: f64,
 }
 
+/// The sizes of a pair that its geometry needs: constant while the disks keep their
+/// diameters, so that a pass over many pairs can compute them once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairSizes<R: Real = f64> {
+    pub diameter_i: R,
+    pub diameter_j: R,
+    /// `d = (σ_i + σ_j)/2`
+    pub contact_distance: R,
+    /// `R_eff = σ_i σ_j / (4 d)`
+    pub effective_radius: R,
+    /// `σ_i/2`, `σ_j/2`
+    pub arm_i: R,
+    pub arm_j: R,
+}
+
+/// The [`PairSizes`] of disks of diameters `σ_i`, `σ_j`.
+#[inline(always)]
+pub fn pair_sizes<R: Real>(diameter_i: R, diameter_j: R) -> PairSizes<R> {
+    let half = R::splat(0.5);
+    let contact_distance = half * (diameter_i + diameter_j);
+    PairSizes {
+        diameter_i,
+        diameter_j,
+        contact_distance,
+        effective_radius: R::splat(0.25) * diameter_i * diameter_j / contact_distance,
+        arm_i: half * diameter_i,
+        arm_j: half * diameter_j,
+    }
+}
+
 /// The contact geometry of a pair: `r = |r_i − r_j|`, overlap `δ = (σ_i + σ_j)/2 − r`,
 /// `n = (r_i − r_j)/r`, `u_n = (v_i − v_j)·n`, `u_t = (v_i − v_j)·t − (σ_i ω_i + σ_j ω_j)/2`,
 /// `d = (σ_i + σ_j)/2`, arms `σ_i/2` and `σ_j/2`. Plain numbers in and out, so that the
 /// batched pass can call it on its lanes.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub fn pair_geometry(
-    separation_x: f64,
-    separation_y: f64,
-    velocity_x: f64,
-    velocity_y: f64,
-    spin_i: f64,
-    spin_j: f64,
-    diameter_i: f64,
-    diameter_j: f64,
-    effective_mass: f64,
-) -> ContactGeometry {
+pub fn pair_geometry<R: Real>(
+    separation_x: R,
+    separation_y: R,
+    velocity_x: R,
+    velocity_y: R,
+    spin_i: R,
+    spin_j: R,
+    diameter_i: R,
+    diameter_j: R,
+    effective_mass: R,
+) -> ContactGeometry<R> {
+    sized_pair_geometry(
+        separation_x,
+        separation_y,
+        velocity_x,
+        velocity_y,
+        spin_i,
+        spin_j,
+        &pair_sizes(diameter_i, diameter_j),
+        effective_mass,
+    )
+}
+
+/// [`pair_geometry`] with the pair's sizes already computed.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn sized_pair_geometry<R: Real>(
+    separation_x: R,
+    separation_y: R,
+    velocity_x: R,
+    velocity_y: R,
+    spin_i: R,
+    spin_j: R,
+    sizes: &PairSizes<R>,
+    effective_mass: R,
+) -> ContactGeometry<R> {
     let (sx, sy) = (separation_x, separation_y);
     let distance = (sx * sx + sy * sy).sqrt();
-    let contact_distance = 0.5 * (diameter_i + diameter_j);
     let (nx, ny) = (sx / distance, sy / distance);
     let (tx, ty) = (-ny, nx);
     ContactGeometry {
-        overlap: contact_distance - distance,
+        overlap: sizes.contact_distance - distance,
         normal_x: nx,
         normal_y: ny,
         normal_velocity: velocity_x * nx + velocity_y * ny,
         tangential_velocity: (velocity_x * tx + velocity_y * ty)
-            - 0.5 * (diameter_i * spin_i + diameter_j * spin_j),
+            - R::splat(0.5) * (sizes.diameter_i * spin_i + sizes.diameter_j * spin_j),
         effective_mass,
-        diameter: contact_distance,
-        effective_radius: 0.25 * diameter_i * diameter_j / contact_distance,
-        arm_i: 0.5 * diameter_i,
-        arm_j: 0.5 * diameter_j,
+        diameter: sizes.contact_distance,
+        effective_radius: sizes.effective_radius,
+        arm_i: sizes.arm_i,
+        arm_j: sizes.arm_j,
     }
 }
 
@@ -125,7 +180,7 @@ pub fn pair_interaction(
         pair.diameter_j,
         pair.effective_mass,
     );
-    let out = model.evaluate_exact(&g, history.memory(), time_step);
+    let out = model.evaluate(&g, history.memory(), time_step);
     PairOutcome {
         force_on_i: Vec2::new(out.force_x, out.force_y),
         torque_i: out.torque_i,

@@ -1,28 +1,29 @@
 //! Tangential force with a history spring and Coulomb truncation.
 
 use super::SpringDashpot;
+use crate::engine::lanes::Real;
 
 /// The tangential force of one step and the contact's new shear displacement.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TangentialOutcome {
+pub struct TangentialOutcome<R: Real = f64> {
     /// Force on i along the tangent `t`.
-    pub force: f64,
+    pub force: R,
     /// Shear displacement `ξ` after this step.
-    pub shear_displacement: f64,
-    /// The Coulomb limit is exceeded: the force is (or, untruncated, must be) truncated.
-    pub sliding: bool,
+    pub shear_displacement: R,
+    /// The Coulomb limit is exceeded: the force is truncated.
+    pub sliding: R::Mask,
 }
 
 /// A contact's first step: no stored shear and an overlap smaller than one step of normal
 /// approach, `ξ = 0 and δ < |u_n| dt`. The touch then happened partway through the step.
 #[inline(always)]
-pub fn is_first_step(
-    shear_before: f64,
-    overlap: f64,
-    normal_velocity: f64,
+pub fn is_first_step<R: Real>(
+    shear_before: R,
+    overlap: R,
+    normal_velocity: R,
     time_step: f64,
-) -> bool {
-    shear_before == 0.0 && overlap < normal_velocity.abs() * time_step
+) -> R::Mask {
+    shear_before.eq(R::splat(0.0)) & overlap.lt(normal_velocity.abs() * R::splat(time_step))
 }
 
 /// How long the contact has slipped during the last step: `dt`, except on a contact's first
@@ -35,12 +36,21 @@ pub fn is_first_step(
 /// rebound of about 1e-3 in `e_t` at `dt = t_c/50` (validation case 05). A contact whose
 /// stored shear happens to be exactly zero mid-contact is unaffected unless
 /// `δ < |u_n| dt`, i.e. unless it is within one step of its surface.
+///
+/// On lanes, the first step's interval is computed in every lane of a group that has a
+/// first step and selected where it applies; a group without one skips the division.
 #[inline(always)]
-pub fn slip_interval(shear_before: f64, overlap: f64, normal_velocity: f64, time_step: f64) -> f64 {
-    if is_first_step(shear_before, overlap, normal_velocity, time_step) {
-        overlap / normal_velocity.abs()
+pub fn slip_interval<R: Real>(
+    shear_before: R,
+    overlap: R,
+    normal_velocity: R,
+    time_step: f64,
+) -> R {
+    let first = is_first_step(shear_before, overlap, normal_velocity, time_step);
+    if R::any(first) {
+        R::select(first, overlap / normal_velocity.abs(), R::splat(time_step))
     } else {
-        time_step
+        R::splat(time_step)
     }
 }
 
@@ -53,62 +63,42 @@ pub fn slip_interval(shear_before: f64, overlap: f64, normal_velocity: f64, time
 /// spring plus dashpot give exactly that force, `ξ = −(F_t/f + γ_t m_eff u_t)/k_t`. This
 /// rescaling cannot create energy in oblique impacts (docs/VALIDATION.md §4.3), unlike
 /// setting the spring alone to the limit whenever the dashpot causes the excess.
+///
+/// On lanes, the truncated force and shear are computed in every lane of a group that has
+/// a sliding contact and selected where it slides, so that sliding contacts stay in the
+/// vector lanes; a group without one skips the two divisions.
 #[inline(always)]
-pub fn tangential_force(
+pub fn tangential_force<R: Real>(
     law: &SpringDashpot,
-    contact_factor: f64,
-    shear_before: f64,
-    tangential_velocity: f64,
-    effective_mass: f64,
-    normal_force: f64,
-    slip_time: f64,
-) -> TangentialOutcome {
-    tangential::<true>(
-        law,
-        contact_factor,
-        shear_before,
-        tangential_velocity,
-        effective_mass,
-        normal_force,
-        slip_time,
-    )
-}
-
-/// The tangential law; with `TRUNCATE = false` a sliding contact keeps its trial force and
-/// is only flagged (`sliding`), for the branch-free batch, which redoes such contacts with
-/// `TRUNCATE = true`.
-#[inline(always)]
-pub(crate) fn tangential<const TRUNCATE: bool>(
-    law: &SpringDashpot,
-    contact_factor: f64,
-    shear_before: f64,
-    tangential_velocity: f64,
-    effective_mass: f64,
-    normal_force: f64,
-    slip_time: f64,
-) -> TangentialOutcome {
+    contact_factor: R,
+    shear_before: R,
+    tangential_velocity: R,
+    effective_mass: R,
+    normal_force: R,
+    slip_time: R,
+) -> TangentialOutcome<R> {
+    let zero = R::splat(0.0);
     let shear = shear_before + tangential_velocity * slip_time;
-    let dashpot = law.tangential_damping * effective_mass * tangential_velocity;
-    let trial = contact_factor * (-law.tangential_stiffness * shear - dashpot);
-    let limit = law.friction * normal_force.abs();
-    let sliding = trial.abs() > limit;
-    if TRUNCATE && sliding {
-        let force = limit.copysign(trial);
-        let shear = if contact_factor > 0.0 {
-            -(force / contact_factor + dashpot) / law.tangential_stiffness
-        } else {
-            0.0
-        };
-        TangentialOutcome {
-            force,
-            shear_displacement: shear,
-            sliding,
-        }
-    } else {
-        TangentialOutcome {
+    let dashpot = R::splat(law.tangential_damping) * effective_mass * tangential_velocity;
+    let trial = contact_factor * (R::splat(-law.tangential_stiffness) * shear - dashpot);
+    let limit = R::splat(law.friction) * normal_force.abs();
+    let sliding = trial.abs().gt(limit);
+    if !R::any(sliding) {
+        return TangentialOutcome {
             force: trial,
             shear_displacement: shear,
             sliding,
-        }
+        };
+    }
+    let truncated = limit.copysign(trial);
+    let rescaled = R::select(
+        contact_factor.gt(zero),
+        -(truncated / contact_factor + dashpot) / R::splat(law.tangential_stiffness),
+        zero,
+    );
+    TangentialOutcome {
+        force: R::select(sliding, truncated, trial),
+        shear_displacement: R::select(sliding, rescaled, shear),
+        sliding,
     }
 }

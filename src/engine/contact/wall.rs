@@ -97,7 +97,7 @@ pub fn wall_contact(
         shear_displacement: shear_before,
         bridge: false,
     };
-    let out = model.evaluate_exact(&g, before, time_step);
+    let out = model.evaluate(&g, before, time_step);
     Some(WallContact {
         force: Vec2::new(out.force_x, out.force_y),
         torque: out.torque_i,
