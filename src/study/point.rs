@@ -163,16 +163,17 @@ fn write_summary(dir: &Path, config: &Config, summary: &RunSummary) -> Result<()
         .map_err(|e| format!("{}: {e}", dir.display()))
 }
 
-/// Cost per particle-step of a sweep point on the 2-core reference machine, dry and wet, for
-/// the estimate printed before a sweep: the median wall time per particle-step of the
-/// paper-fidelity points in `reports/paper/paper/*/results.csv` (23 dry, 21 wet), run two at a
-/// time on the two cores. The quartiles are 10–19 ns dry and 45–73 ns wet: a frozen dry
-/// state costs less, a dense wet cluster (550 contacts and as many bridges) more. The force
-/// kernels alone run faster (`reports/performance.md`: 7–9 ns on the dry benchmark states,
-/// 26–30 ns on the wet cluster, one process on a quiet core),
-/// so these, not those, are what a study should plan with.
-pub const NS_PER_PARTICLE_STEP_DRY: f64 = 12.5;
-pub const NS_PER_PARTICLE_STEP_WET: f64 = 51.0;
+/// Cost per particle-step of a sweep point, dry and wet, for the estimate printed before a
+/// sweep: measured by `scripts/cost-rates.sh` on the 2-core development machine with nothing
+/// else running, two calibration points side by side (one per core, as a sweep runs them),
+/// each a whole `swirl run` of 10 cycles from its random start, sampling and output
+/// included: the default dry point (A = 7, P = 120) and the wet maximum (A = 9.5, P = 55),
+/// whose bridged cluster forms in the first three cycles. The model was then checked
+/// against the wall time of sweeps of other points (`reports/performance.md`, "Cost
+/// model"). The force kernels alone run faster (`swirl bench` on the benchmark states, one
+/// process); these, not those, are what a study should plan with.
+pub const NS_PER_PARTICLE_STEP_DRY: f64 = 13.6;
+pub const NS_PER_PARTICLE_STEP_WET: f64 = 43.2;
 
 /// Estimated core-hours of running `configs` to their end.
 pub fn estimated_core_hours(configs: &[&Config]) -> f64 {
