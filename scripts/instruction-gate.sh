@@ -43,17 +43,23 @@ own_instructions() {
 import sys
 path, binary = sys.argv[1], sys.argv[2]
 objects, current, total, after_call = {}, None, 0, False
+
+def name_of(body):
+    """An object named in full, or by the number of an earlier `ob=`/`cob=` line."""
+    if body.startswith("("):
+        key, _, name = body.partition(")")
+        name = name.strip()
+        if name:
+            objects[key] = name
+        return objects.get(key, "")
+    return body
+
 for line in open(path, errors="replace"):
     if line.startswith("ob="):
-        body = line[3:].strip()
-        if body.startswith("("):
-            key, _, name = body.partition(")")
-            name = name.strip()
-            if name:
-                objects[key] = name
-            current = objects.get(key, name)
-        else:
-            current = body
+        current = name_of(line[3:].strip())
+        continue
+    if line.startswith("cob="):
+        name_of(line[4:].strip())
         continue
     if line.startswith("calls="):
         after_call = True
@@ -63,9 +69,6 @@ for line in open(path, errors="replace"):
         if not after_call and len(fields) >= 2 and current and current.endswith("/" + binary):
             total += int(fields[1])
         after_call = False
-        continue
-    if line.startswith(("fn=", "cfn=", "cob=", "cfi=", "cfl=", "fl=", "fi=", "fe=", "jump=", "jcnd=")):
-        continue
 print(total)
 EOF
 }

@@ -3,7 +3,9 @@
 #
 #   benches/lammps/compare.sh [STEPS] [REPEATS]     (defaults: 50000 steps, 3 repeats)
 #
-# For each system (random start, clustered, pressed pile) swirl writes its starting state as
+# For each system (random start, clustered, pressed pile, and the two wet states, which
+# LAMMPS runs dry: its nearest model, the same positions and contacts without bridges) swirl
+# writes its starting state as
 # a LAMMPS data file (`swirl bench --lammps-data`), then the two engines run the same number
 # of steps from it, alternately, REPEATS times each; the table shows the fastest run of each
 # (the least disturbed by other work on the machine) and their ratio. Needs `lmp` (Debian
@@ -24,10 +26,11 @@ json_field() { sed -n "s/.*\"$1\": \([-0-9.e+]*\).*/\1/p" | head -1; }
 
 echo "| system | contacts per disk | swirl ns/particle-step | LAMMPS ns/particle-step | LAMMPS / swirl |"
 echo "|---|---|---|---|---|"
-for system in random-start clustered pressed-pile; do
+for system in random-start clustered pressed-pile wet-cluster wet-maximum; do
     case $system in
-        pressed-pile) A=0; gb=5; gx=-10 ;;
-        *) A=7; gb=0.1; gx=0 ;;
+        pressed-pile) A=0; P=120; gb=5; gx=-10 ;;
+        wet-maximum) A=9.5; P=55; gb=0.1; gx=0 ;;
+        *) A=7; P=120; gb=0.1; gx=0 ;;
     esac
     best_swirl=""; best_lmp=""; z=""
     for r in $(seq "$repeats"); do
@@ -37,7 +40,7 @@ for system in random-start clustered pressed-pile; do
         z=$(echo "$out" | json_field mean_contacts_per_disk)
         lmp -in benches/lammps/swirl.in -log none -screen "$work/lmp.out" \
             -var data "$work/$system.data" -var steps "$steps" -var dt "$dt" \
-            -var A "$A" -var P 120 -var gb "$gb" -var gx "$gx" -var skin "$skin" > /dev/null
+            -var A "$A" -var P "$P" -var gb "$gb" -var gx "$gx" -var skin "$skin" > /dev/null
         loop=$(sed -n 's/^Loop time of \([0-9.e+-]*\) on 1 procs for \([0-9]*\) steps with \([0-9]*\) atoms.*/\1 \2 \3/p' "$work/lmp.out")
         lns=$(echo "$loop" | awk '{printf "%.3f", $1 * 1e9 / ($2 * $3)}')
         best_swirl=$(awk -v a="$ns" -v b="$best_swirl" 'BEGIN{print (b == "" || a < b) ? a : b}')

@@ -314,16 +314,19 @@ impl Reach<'_> {
             );
             let limit = F64x4::load(self.limit_sq[start..start + LANES].try_into().unwrap());
             let within = (!(sx * sx + sy * sy).gt(limit)).bits();
-            let n = self.n;
-            assert!(n + LANES <= room && room <= self.lanes.entry.len());
-            let keep = |v: F64x4| v.compress(within).to_array();
-            let slot = n..n + LANES;
-            self.lanes.sx[slot.clone()].copy_from_slice(&keep(sx));
-            self.lanes.sy[slot.clone()].copy_from_slice(&keep(sy));
-            let index = each_lane(|l| (start + l) as u32);
-            self.lanes.entry[slot.clone()].copy_from_slice(&F64x4::compress_u32(index, within));
-            self.lanes.i[slot.clone()].copy_from_slice(&F64x4::compress_u32(lo, within));
-            self.lanes.j[slot].copy_from_slice(&F64x4::compress_u32(hi, within));
+            // Most groups of a dilute system have no pair within reach: nothing to write.
+            if within != 0 {
+                let n = self.n;
+                assert!(n + LANES <= room && room <= self.lanes.entry.len());
+                let keep = |v: F64x4| v.compress(within).to_array();
+                let slot = n..n + LANES;
+                self.lanes.sx[slot.clone()].copy_from_slice(&keep(sx));
+                self.lanes.sy[slot.clone()].copy_from_slice(&keep(sy));
+                let index = each_lane(|l| (start + l) as u32);
+                self.lanes.entry[slot.clone()].copy_from_slice(&F64x4::compress_u32(index, within));
+                self.lanes.i[slot.clone()].copy_from_slice(&F64x4::compress_u32(lo, within));
+                self.lanes.j[slot].copy_from_slice(&F64x4::compress_u32(hi, within));
+            }
             self.n += ones(within);
             if within != (1 << LANES) - 1 {
                 for (l, entry) in e.iter_mut().enumerate() {
