@@ -1,7 +1,10 @@
-//! Criterion benches of the engine on the four standard systems of `src/bench/scenario.rs`
+//! Criterion benches of the engine on the five standard systems of `src/bench/scenario.rs`
 //! (250 disks each): the default dry state point from its random start, the same after the
-//! cluster has formed, a wet bridged cluster, and a pile pressed against the wall. For each:
-//! the pair-force pass, one full time step, the neighbour rebuild and the q6 analysis.
+//! cluster has formed, a wet bridged cluster, a pile pressed against the wall, and the formed
+//! wet cluster of the paper's wet maximum. For each: the pair-force pass, one full time step,
+//! the neighbour rebuild and the q6 analysis. All five states are prepared (or read from
+//! the cache) before the first benchmark runs, also when a filter picks one:
+//! `cargo bench --bench engine -- 'wet-cluster/full step'`.
 //!
 //! `cargo bench --bench engine` runs them all; the prepared states are kept in
 //! `target/bench-states` so that reruns start at once and a baseline and a change see the
@@ -26,6 +29,11 @@ fn state_cache() -> std::path::PathBuf {
 
 fn engine(c: &mut Criterion) {
     for scenario in Scenario::ALL {
+        eprintln!(
+            "preparing {} (cached in {})",
+            scenario.name(),
+            state_cache().display()
+        );
         let (config, world, stepper) = scenario.build_cached(&state_cache());
         let disks = world.disks.len() as u64;
         let candidates = world.pairs.entries.len() as u64;

@@ -1,5 +1,5 @@
 //! Instruction counts (valgrind/callgrind through iai-callgrind) of the pair-force pass and
-//! one full step on the four standard systems: exact and free of machine noise, so a
+//! one full step on the five standard systems: exact and free of machine noise, so a
 //! regression of a few percent shows on a shared machine.
 //!
 //! Run with `scripts/instruction-counts.sh`: it installs valgrind and the matching
@@ -34,6 +34,7 @@ fn prepared(scenario: Scenario) -> (World, Stepper) {
 #[bench::clustered(args = (Scenario::Clustered), setup = prepared)]
 #[bench::wet_cluster(args = (Scenario::WetCluster), setup = prepared)]
 #[bench::pressed_pile(args = (Scenario::PressedPile), setup = prepared)]
+#[bench::wet_maximum(args = (Scenario::WetMaximum), setup = prepared)]
 fn pair_forces((mut world, mut stepper): (World, Stepper)) -> World {
     stepper.pair_forces(&mut world, HistoryMode::Advance);
     black_box(world)
@@ -44,6 +45,7 @@ fn pair_forces((mut world, mut stepper): (World, Stepper)) -> World {
 #[bench::clustered(args = (Scenario::Clustered), setup = prepared)]
 #[bench::wet_cluster(args = (Scenario::WetCluster), setup = prepared)]
 #[bench::pressed_pile(args = (Scenario::PressedPile), setup = prepared)]
+#[bench::wet_maximum(args = (Scenario::WetMaximum), setup = prepared)]
 fn full_step((mut world, mut stepper): (World, Stepper)) -> World {
     stepper.step(&mut world);
     black_box(world)

@@ -29,7 +29,7 @@ case "${1:-}" in
     "") ;;
     *) echo "usage: scripts/instruction-gate.sh [--accept]" >&2; exit 2 ;;
 esac
-command -v valgrind >/dev/null || { echo "valgrind is not installed: scripts/install-bench-tools.sh callgrind" >&2; exit 2; }
+command -v valgrind >/dev/null || scripts/install-bench-tools.sh callgrind
 target="${CARGO_TARGET_DIR:-target}"
 cargo build --release --quiet
 swirl="$target/release/swirl"

@@ -14,8 +14,8 @@
 #
 # Finished points are kept and interrupted ones continue from their checkpoints (every 10
 # cycles), so the script can be stopped (Ctrl-C, SIGTERM) and started again at any time. The
-# whole list is about 34 core-hours on the 2-core reference machine; each sweep prints its
-# estimate before it starts. The points' small files (summary, checkpoint, snapshots) are
+# whole list is about 30 core-hours (the sum of the sweeps' `--estimate`); each sweep prints
+# its estimate before it starts. The points' small files (summary, checkpoint, snapshots) are
 # committed, so a fresh checkout keeps what is finished; the first four sweeps (dry-maximum,
 # wet-maximum, wet-readings, wet-snapshots) ran before that and would run again in full.
 # A sweep's rule tables (its rules/ folder) are rewritten only where every point's frames

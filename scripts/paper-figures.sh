@@ -9,8 +9,9 @@
 # the default rule and the earlier ±0.03 and ±0.07 rules (and their mixtures) go to its
 # folder's rules/, from the points' frames, which are not committed.
 #
-# quick: about an hour on 2 cores; paper: the paper's protocol, about 95 core-hours (use
-# `swirl sweep --slurm` on a cluster for that, see README.md). Outputs: reports/paper/FIDELITY/.
+# quick: about 3.6 core-hours; paper: the paper's protocol, about 155 core-hours (the sum of
+# each sweep's `--estimate`; use `swirl sweep --slurm` on a cluster for that, see README.md).
+# Outputs: reports/paper/FIDELITY/.
 set -uo pipefail
 fidelity=${1:-quick}
 jobs=${2:-$(nproc)}
