@@ -97,16 +97,23 @@ impl Container {
     /// Centre position at time `t`, `A (sin φ, cos φ)` (sine and cosine from `libm`, for
     /// portable bits).
     pub fn centre(&self, time: f64) -> Vec2 {
-        let (sin, cos) = libm::sincos(self.phase(time));
-        Vec2::new(self.amplitude * sin, self.amplitude * cos)
+        self.motion(time).0
     }
 
     /// Velocity of the wall and the bottom at time `t`, `dr_c/dt = A ω (cos φ, −sin φ)` with
     /// `ω = 2π/P`.
     pub fn velocity(&self, time: f64) -> Vec2 {
+        self.motion(time).1
+    }
+
+    /// [`Container::centre`] and [`Container::velocity`] at time `t` from one `sincos`.
+    pub fn motion(&self, time: f64) -> (Vec2, Vec2) {
         let omega = 2.0 * PI / self.period;
         let (sin, cos) = libm::sincos(self.phase(time));
-        Vec2::new(self.amplitude * omega * cos, -self.amplitude * omega * sin)
+        (
+            Vec2::new(self.amplitude * sin, self.amplitude * cos),
+            Vec2::new(self.amplitude * omega * cos, -self.amplitude * omega * sin),
+        )
     }
 }
 

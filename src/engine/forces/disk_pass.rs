@@ -23,8 +23,8 @@ pub fn disk_pass(
 ) {
     let dt = world.time_step;
     let time = world.time();
-    let container_centre = world.container.centre(time);
-    let container_velocity = world.container.velocity(time);
+    // The container's position and velocity once for the whole pass (one `sincos`).
+    let (container_centre, container_velocity) = world.container.motion(time);
     let container_radius = world.container.radius;
     let d: &mut Disks = &mut world.disks;
 
