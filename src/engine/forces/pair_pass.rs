@@ -4,14 +4,15 @@
 //! functions the scalar pair law (`contact/pair.rs`) and the wall call. This module only
 //! arranges many pairs for them, in two sweeps:
 //!
-//! 1. **Reach**: one tight loop over the Verlet list computes each pair's separation and
-//!    keeps the pairs within interaction range, writing their index and separation into
-//!    the lane list without a branch (a pair out of reach that had a contact or a bridge
-//!    loses it here);
+//! 1. **Reach**: one tight loop over the Verlet list, four pairs at a time with AVX2,
+//!    computes each pair's separation and compacts the pairs within interaction range into
+//!    the lane list (index, disks, separation) without a branch per pair (a group with none
+//!    within reach writes nothing; a pair out of reach that had a contact or a bridge loses
+//!    it here);
 //! 2. **Law**: the pairs of the lane list, four at a time: their velocities, spins, sizes
 //!    and histories are gathered into the lanes of one AVX2 register each
 //!    ([`crate::engine::lanes::avx2::F64x4`]), the law runs on the four lanes at once
-//!    (sliding contacts and first steps included: the law has no branch on the data), the
+//!    (sliding contacts and first steps included, selected lane by lane), the
 //!    step statistics are counted from the lane masks, and the forces, torques and new
 //!    histories go back pair by pair in key order while the values are still in registers.
 //!    Without AVX2 the same sweep runs one pair at a time on `f64`.
