@@ -190,6 +190,62 @@ pub struct Order {
     pub hexagonal_min_neighbors: usize,
     /// A square disk needs exactly four neighbours (the four of the square lattice).
     pub square_exactly_four: bool,
+    /// How a disk's q6 is read against the reference values (docs/MODEL.md, "The readings
+    /// of the classification"): windows around each value, the nearest value, crystalline
+    /// first and then its symmetry, or each disk's q6 averaged over the averaging window.
+    pub scheme: Scheme,
+}
+
+/// How the q6 of a disk is read against the paper's reference values.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheme {
+    /// Hexagonal within `window` of the hexagonal value, square within `window` of the square
+    /// value, else disordered.
+    #[default]
+    Windows,
+    /// The nearest of the three reference values (square, hexagon, chain = 1), each owning
+    /// the q6 up to half-way to its neighbours (the square value as far below as above):
+    /// no free width.
+    Nearest,
+    /// Crystalline first (q6 within `window` of either ordered value), then its symmetry:
+    /// hexagonal where `|ψ_6| ≥ |ψ_4|`, square otherwise.
+    TwoStage,
+    /// Each disk's q6 (and neighbour count) averaged over the samples of the averaging window
+    /// at which it has at least `min_neighbors` neighbours, then read by the windows; a disk
+    /// with such samples in less than half of the window is disordered. Applied to a finished
+    /// run's order record; the samples of the time series are read by the windows.
+    TimeAveraged,
+}
+
+impl Scheme {
+    pub const ALL: [Scheme; 4] = [
+        Scheme::Windows,
+        Scheme::Nearest,
+        Scheme::TwoStage,
+        Scheme::TimeAveraged,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::Windows => "windows",
+            Scheme::Nearest => "nearest",
+            Scheme::TwoStage => "two-stage",
+            Scheme::TimeAveraged => "time-averaged",
+        }
+    }
+
+    pub fn parse(text: &str) -> Result<Scheme, String> {
+        Scheme::ALL
+            .into_iter()
+            .find(|s| s.name() == text)
+            .ok_or_else(|| {
+                format!(
+                    "unknown scheme {text:?}: one of {}",
+                    Scheme::ALL.map(Scheme::name).join(", ")
+                )
+            })
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -327,6 +383,7 @@ impl Default for Order {
             min_neighbors: 3,
             hexagonal_min_neighbors: 6,
             square_exactly_four: true,
+            scheme: Scheme::Windows,
         }
     }
 }

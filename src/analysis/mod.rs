@@ -3,4 +3,5 @@
 
 pub mod order;
 pub mod radial;
+pub mod record;
 pub mod statistics;

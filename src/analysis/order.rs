@@ -7,7 +7,7 @@
 //! The powers `exp(i m φ)` come from the bond's unit vector by complex multiplication, so
 //! no transcendental function is needed.
 
-use crate::config::Order;
+use crate::config::{Order, Scheme};
 use crate::engine::neighbors::CellGrid;
 use crate::Vec2;
 use nalgebra::Complex;
@@ -32,11 +32,14 @@ impl OrderClass {
     }
 }
 
-/// q6, neighbour count and class of one disk.
+/// q6, neighbour count, symmetry and class of one disk.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DiskOrder {
     pub q6: f64,
     pub neighbors: usize,
+    /// `|ψ_6| ≥ |ψ_4|`: the bonds have more six-fold than four-fold symmetry (what the
+    /// two-stage reading asks of a crystalline disk).
+    pub hexagonal_symmetry: bool,
     pub class: OrderClass,
 }
 
@@ -85,25 +88,142 @@ pub fn q6_of_bonds(bonds: &[Vec2]) -> f64 {
     q6_from_sums(sums, bonds.len())
 }
 
-/// The classification rule: windows around the hexagonal and square q6 values, a minimum
-/// neighbour count for both classes, and the neighbour counts each class needs
-/// (`hexagonal_min_neighbors`, `square_exactly_four`).
-pub fn classify(q6: f64, neighbors: usize, rule: &Order) -> OrderClass {
-    let hexagonal_count = neighbors >= rule.hexagonal_min_neighbors;
-    let square_count = !rule.square_exactly_four || neighbors == 4;
-    if neighbors < rule.min_neighbors {
-        OrderClass::Disordered
-    } else if (q6 - rule.hexagonal_q6).abs() <= rule.window {
-        if hexagonal_count {
-            OrderClass::Hexagonal
-        } else {
-            OrderClass::Disordered
+/// The local order of one disk as a rule reads it: q6, neighbour count, and whether its
+/// bonds are more six-fold than four-fold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bonds {
+    pub q6: f64,
+    pub neighbors: usize,
+    pub hexagonal_symmetry: bool,
+}
+
+/// The q6 cells of the nearest-value reading: square from `square_low` to `split`,
+/// hexagonal from `split` to `hexagonal_high`; the chain value 1 owns the rest above, and
+/// below `square_low` (as far below the square value as `split` is above it) is disordered.
+pub fn nearest_cells(rule: &Order) -> (f64, f64, f64) {
+    let (s, h) = (rule.square_q6, rule.hexagonal_q6);
+    let split = 0.5 * (s + h);
+    (s - (split - s), split, 0.5 * (h + 1.0))
+}
+
+/// The q6 values at which a rule's reading of an instantaneous sample changes class (the
+/// scheme's boundaries; neighbour conditions aside).
+pub fn q6_boundaries(rule: &Order) -> Vec<f64> {
+    let (h, s, w) = (rule.hexagonal_q6, rule.square_q6, rule.window);
+    match rule.scheme {
+        Scheme::Windows | Scheme::TwoStage | Scheme::TimeAveraged => {
+            vec![s - w, s + w, h - w, h + w]
         }
-    } else if (q6 - rule.square_q6).abs() <= rule.window && square_count {
-        OrderClass::Square
-    } else {
-        OrderClass::Disordered
+        Scheme::Nearest => {
+            let (low, split, high) = nearest_cells(rule);
+            vec![low, split, high]
+        }
     }
+}
+
+/// The class a rule gives one disk at one sample (a time-averaged rule reads the sample by
+/// its windows; the averaging is done over a whole record, `analysis::record`). The neighbour
+/// conditions (`min_neighbors`, `hexagonal_min_neighbors`, `square_exactly_four`) apply to
+/// every scheme: a disk whose q6 says hexagonal or square but whose count does not is
+/// disordered.
+pub fn classify(disk: Bonds, rule: &Order) -> OrderClass {
+    use OrderClass::{Disordered, Hexagonal, Square};
+    let n = disk.neighbors;
+    if n < rule.min_neighbors {
+        return Disordered;
+    }
+    let within = |centre: f64| (disk.q6 - centre).abs() <= rule.window;
+    let by_q6 = match rule.scheme {
+        Scheme::Windows | Scheme::TimeAveraged => {
+            if within(rule.hexagonal_q6) {
+                Hexagonal
+            } else if within(rule.square_q6) {
+                Square
+            } else {
+                Disordered
+            }
+        }
+        Scheme::Nearest => {
+            let (low, split, high) = nearest_cells(rule);
+            if disk.q6 >= split && disk.q6 < high {
+                Hexagonal
+            } else if disk.q6 >= low && disk.q6 < split {
+                Square
+            } else {
+                Disordered
+            }
+        }
+        Scheme::TwoStage => {
+            if !(within(rule.hexagonal_q6) || within(rule.square_q6)) {
+                Disordered
+            } else if disk.hexagonal_symmetry {
+                Hexagonal
+            } else {
+                Square
+            }
+        }
+    };
+    let admitted = match by_q6 {
+        Hexagonal => n >= rule.hexagonal_min_neighbors,
+        Square => !rule.square_exactly_four || n == 4,
+        Disordered => true,
+    };
+    if admitted {
+        by_q6
+    } else {
+        Disordered
+    }
+}
+
+/// The readings of the paper's classification text, by name (docs/MODEL.md, "The readings
+/// of the classification"); every one with cutoff 1.2 σ and `N_b ≥ 3`.
+pub const READINGS: [&str; 5] = [
+    "coordination",
+    "q6-value",
+    "nearest",
+    "two-stage",
+    "time-averaged",
+];
+
+/// The rule of a named reading.
+pub fn reading(name: &str) -> Result<Order, String> {
+    let coordination = Order {
+        cutoff: 1.2,
+        hexagonal_q6: 0.7408,
+        square_q6: 0.5863,
+        window: 0.03,
+        min_neighbors: 3,
+        hexagonal_min_neighbors: 6,
+        square_exactly_four: true,
+        scheme: Scheme::Windows,
+    };
+    let q6_value = Order {
+        hexagonal_min_neighbors: 3,
+        square_exactly_four: false,
+        ..coordination.clone()
+    };
+    Ok(match name {
+        "coordination" => coordination,
+        "q6-value" => q6_value,
+        "nearest" => Order {
+            scheme: Scheme::Nearest,
+            ..q6_value
+        },
+        "two-stage" => Order {
+            scheme: Scheme::TwoStage,
+            ..q6_value
+        },
+        "time-averaged" => Order {
+            scheme: Scheme::TimeAveraged,
+            ..q6_value
+        },
+        other => {
+            return Err(format!(
+                "unknown reading {other:?}: one of {}",
+                READINGS.join(", ")
+            ))
+        }
+    })
 }
 
 /// The rule in words: `hexagonal |q6 − 0.7408| ≤ 0.03 with ≥ 6 neighbours, square
@@ -115,11 +235,35 @@ pub fn describe_rule(rule: &Order) -> String {
     } else {
         format!("≥ {}", rule.min_neighbors)
     };
-    format!(
-        "hexagonal |q6 − {}| ≤ {} with ≥ {hexagonal} neighbours, square |q6 − {}| ≤ {} with \
-         {square}, neighbours within {} σ",
-        rule.hexagonal_q6, rule.window, rule.square_q6, rule.window, rule.cutoff
-    )
+    let neighbours = format!("neighbours within {} σ", rule.cutoff);
+    match rule.scheme {
+        Scheme::Windows => format!(
+            "hexagonal |q6 − {}| ≤ {} with ≥ {hexagonal} neighbours, square |q6 − {}| ≤ {} \
+             with {square}, {neighbours}",
+            rule.hexagonal_q6, rule.window, rule.square_q6, rule.window
+        ),
+        Scheme::Nearest => {
+            let (low, split, high) = nearest_cells(rule);
+            format!(
+                "the nearest reference value: hexagonal {split:.5} ≤ q6 < {high:.5} with ≥ \
+                 {hexagonal} neighbours, square {low:.5} ≤ q6 < {split:.5} with {square}, \
+                 {neighbours}"
+            )
+        }
+        Scheme::TwoStage => format!(
+            "crystalline |q6 − {}| ≤ {w} or |q6 − {}| ≤ {w}, then hexagonal where |ψ6| ≥ |ψ4| \
+             (with ≥ {hexagonal} neighbours), square otherwise (with {square}), {neighbours}",
+            rule.hexagonal_q6,
+            rule.square_q6,
+            w = rule.window
+        ),
+        Scheme::TimeAveraged => format!(
+            "each disk's q6 averaged over the window's samples with ≥ {} neighbours: hexagonal \
+             |q6 − {}| ≤ {} with ≥ {hexagonal} neighbours on average, square |q6 − {}| ≤ {} \
+             with {square}, {neighbours}",
+            rule.min_neighbors, rule.hexagonal_q6, rule.window, rule.square_q6, rule.window
+        ),
+    }
 }
 
 /// Reusable q6 analysis of a configuration.
@@ -155,14 +299,29 @@ impl OrderAnalysis {
         }
         (0..n)
             .map(|i| {
-                let q6 = q6_from_sums(self.sums[i], self.counts[i]);
-                DiskOrder {
-                    q6,
+                let bonds = Bonds {
+                    q6: q6_from_sums(self.sums[i], self.counts[i]),
                     neighbors: self.counts[i],
-                    class: classify(q6, self.counts[i], rule),
+                    hexagonal_symmetry: self.sums[i][2].norm_sqr() >= self.sums[i][1].norm_sqr(),
+                };
+                DiskOrder {
+                    q6: bonds.q6,
+                    neighbors: bonds.neighbors,
+                    hexagonal_symmetry: bonds.hexagonal_symmetry,
+                    class: classify(bonds, rule),
                 }
             })
             .collect()
+    }
+}
+
+impl DiskOrder {
+    pub fn bonds(&self) -> Bonds {
+        Bonds {
+            q6: self.q6,
+            neighbors: self.neighbors,
+            hexagonal_symmetry: self.hexagonal_symmetry,
+        }
     }
 }
 

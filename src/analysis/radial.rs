@@ -129,6 +129,7 @@ mod tests {
         let order = |class| DiskOrder {
             q6: 0.7,
             neighbors: 6,
+            hexagonal_symmetry: true,
             class,
         };
         let orders = [
@@ -193,6 +194,7 @@ mod tests {
         let orders = [DiskOrder {
             q6: 0.0,
             neighbors: 0,
+            hexagonal_symmetry: false,
             class: OrderClass::Disordered,
         }; 4];
         let p = radial_profile(&positions, Some(&velocities), &orders, c, 4.0, 1.0, 2);
@@ -214,6 +216,7 @@ mod tests {
         let orders = [DiskOrder {
             q6: 0.0,
             neighbors: 0,
+            hexagonal_symmetry: false,
             class: OrderClass::Disordered,
         }; 3];
         let p = radial_profile(&positions, None, &orders, centre, radius, 1.0, 4);

@@ -95,10 +95,11 @@ enum Command {
         after_help = "Examples:\n  swirl plot dry-damping                       # a sweep's figure, from its results.csv\n  swirl plot out                               # a run's time series (order, energies, contacts)"
     )]
     Plot(PlotArgs),
-    /// Reclassify the kept frames of sweeps with other q6 windows, cutoffs and minimum
-    /// neighbour counts, and score each against the paper's reported numbers.
+    /// Reclassify the finished points of sweeps (from their order records or kept frames)
+    /// under other readings, q6 windows, cutoffs and neighbour conditions, and score each
+    /// against the paper's reported numbers.
     #[command(
-        after_help = "Examples:\n  swirl sensitivity reports/paper/quick/dry-diagram --windows 0.03,0.05,0.07"
+        after_help = "Examples:\n  swirl sensitivity reports/paper/quick/dry-diagram --windows 0.03,0.05,0.07\n  swirl sensitivity reports/paper/paper/wet-maximum --readings all"
     )]
     Sensitivity(SensitivityArgs),
     /// Run the physics cross-check against LAMMPS (two-body impacts and swirled state
@@ -199,7 +200,8 @@ struct PlotArgs {
 
 #[derive(Args)]
 struct SensitivityArgs {
-    /// Sweep folders whose points kept frames.txt.
+    /// Sweep folders whose points kept frames.txt or an order record (`order-record.bin`:
+    /// its own cutoff only).
     #[arg(required = true)]
     dirs: Vec<PathBuf>,
     /// Neighbour cutoffs r_q to try.
@@ -223,6 +225,13 @@ struct SensitivityArgs {
     /// Whether a square disk needs exactly four neighbours, to try (`false,true` for both).
     #[arg(long, value_delimiter = ',', default_value = "false")]
     square_exactly_four: Vec<bool>,
+    /// Schemes to try: windows, nearest, two-stage, time-averaged.
+    #[arg(long, value_delimiter = ',', default_value = "windows")]
+    schemes: Vec<String>,
+    /// Instead of the grid above, the named readings of the paper's text: coordination,
+    /// q6-value, nearest, two-stage, time-averaged, or `all`.
+    #[arg(long, value_delimiter = ',')]
+    readings: Vec<String>,
     /// Write the table (Markdown) and the per-point numbers (CSV) here.
     #[arg(long, short)]
     out: Option<PathBuf>,
@@ -464,6 +473,16 @@ fn read_snapshot(path: &Path) -> Result<xyz::SnapshotDisks, String> {
 
 fn run(args: RunArgs) -> Result<(), String> {
     use swirl::protocol::checkpoint;
+    if args.resume.is_none()
+        && effective_config(&args.config, &[])?.order.scheme == swirl::config::Scheme::TimeAveraged
+    {
+        return Err(
+            "order.scheme = \"time-averaged\" reads a finished run's order record, \
+                    which sweeps keep and `swirl run` does not: run the point as a sweep \
+                    (`swirl sweep`), or run it under another scheme and reclassify"
+                .into(),
+        );
+    }
     // Ctrl-C and SIGTERM only raise this flag; the run stops at the next step boundary.
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {

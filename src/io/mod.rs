@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod frames;
 pub mod lammps;
+pub mod order_record;
 pub mod picture;
 pub mod svg;
 pub mod xyz;

@@ -262,7 +262,7 @@ impl RunProgress {
     }
 }
 
-fn averaged_cycles(config: &Config) -> u64 {
+pub fn averaged_cycles(config: &Config) -> u64 {
     let cycles = config.protocol.cycles;
     ((config.protocol.average_fraction * cycles as f64).round() as u64).clamp(1, cycles)
 }

@@ -325,24 +325,26 @@ pub fn measure_folders(
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
+        let mut cutoffs: Vec<f64> = classifiers.iter().map(|c| c.cutoff).collect();
+        cutoffs.sort_by(f64::total_cmp);
+        cutoffs.dedup();
         for row in rows {
-            let path = dir.join("points").join(&row.point).join("frames.txt");
-            let Ok(text) = fs::read_to_string(&path) else {
-                skipped.push(format!("skipping {}: no frames", path.display()));
-                continue;
+            let point_dir = dir.join("points").join(&row.point);
+            let config = point_config(&point_dir)?;
+            let records = match crate::study::point::order_records(&point_dir, &config, &cutoffs) {
+                Ok(records) => records,
+                Err(why) => {
+                    skipped.push(format!("skipping {}: {why}", point_dir.display()));
+                    continue;
+                }
             };
-            let frames = crate::io::frames::parse_frames(&text);
-            if frames.is_empty() {
-                continue;
-            }
-            let config = point_config(&dir.join("points").join(&row.point))?;
             points.push(PointFractions::measure(
                 &sweep,
                 row,
-                &frames,
+                &records,
                 &config.order,
                 classifiers,
-            ));
+            )?);
         }
     }
     Ok((points, skipped))

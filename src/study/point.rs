@@ -10,12 +10,14 @@
 //! when its largest overlaps pass this configuration's health limits: the limit decides only
 //! whether a run stops, and that run did not.
 
-use crate::config::Config;
+use crate::analysis::record::OrderRecord;
+use crate::config::{Config, Scheme};
 use crate::io::atomic::write_atomic;
+use crate::io::order_record;
 use crate::protocol::checkpoint;
 use crate::protocol::run::{RunProgress, RunSummary};
 use crate::protocol::run_folder::{describe_config, random_start, run_in_folder};
-use crate::study::{particle_steps, passed_health_of, reclassify, same_dynamics};
+use crate::study::{particle_steps, passed_health_of, reclassify, same_dynamics, OrderSource};
 use std::fs;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -54,6 +56,7 @@ pub fn run_point(
         if finished.rewrite {
             write_summary(dir, config, &finished.summary)?;
         }
+        write_order_record(dir, config)?;
         return Ok((finished.outcome, finished.summary));
     }
     // A point whose turn comes after the stop signal is left as it is (no folder, or its
@@ -67,7 +70,7 @@ pub fn run_point(
         Some(p) => p,
         None => random_start(config)?,
     };
-    let summary = run_in_folder(
+    let mut summary = run_in_folder(
         progress,
         dir,
         true,
@@ -76,6 +79,20 @@ pub fn run_point(
         resume_hint,
         true,
     )?;
+    write_order_record(dir, config)?;
+    if config.order.scheme == Scheme::TimeAveraged {
+        // The samples were read by the windows; the reading of the whole window needs the
+        // record of the finished run.
+        let frames = fs::read_to_string(dir.join("frames.txt"))
+            .map_err(|e| format!("{}: {e}", dir.join("frames.txt").display()))?;
+        summary = reclassify(&summary, config, OrderSource::Frames(&frames)).ok_or_else(|| {
+            format!(
+                "{}: the frames do not cover the averaging window",
+                dir.display()
+            )
+        })?;
+        write_summary(dir, config, &summary)?;
+    }
     // The summary now stands for the point; its last checkpoint (some cycles before the end,
     // for this configuration only) can no longer be resumed by anything.
     let stale = dir.join(checkpoint::FILE_NAME);
@@ -136,8 +153,15 @@ fn finished_summary(config: &Config, dir: &Path) -> Option<Finished> {
         };
         return Some(finished(PointOutcome::Kept, kept, true));
     }
-    let frames = fs::read_to_string(dir.join("frames.txt")).unwrap_or_default();
-    reclassify(&summary, config, &frames).map(|new| finished(PointOutcome::Reclassified, new, true))
+    let new = match fs::read_to_string(dir.join("frames.txt")) {
+        Ok(frames) => reclassify(&summary, config, OrderSource::Frames(&frames)),
+        Err(_) => {
+            let bytes = fs::read(dir.join(order_record::FILE_NAME)).ok()?;
+            let record = order_record::decode(&bytes).ok()?;
+            reclassify(&summary, config, OrderSource::Record(&record))
+        }
+    };
+    new.map(|new| finished(PointOutcome::Reclassified, new, true))
 }
 
 /// The point's checkpoint when it was written for the dynamics of `config`, ready to
@@ -161,6 +185,58 @@ fn write_summary(dir: &Path, config: &Config, summary: &RunSummary) -> Result<()
     write_atomic(&dir.join("config.toml"), describe_config(config).as_bytes())
         .and_then(|()| write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes()))
         .map_err(|e| format!("{}: {e}", dir.display()))
+}
+
+/// Write the finished point's `order-record.bin` from its kept frames (at its own cutoff),
+/// unless the frames are not here or a record of them already is.
+fn write_order_record(dir: &Path, config: &Config) -> Result<(), String> {
+    let path = dir.join(order_record::FILE_NAME);
+    if path.exists() || !dir.join("frames.txt").exists() {
+        return Ok(());
+    }
+    match order_records(dir, config, &[config.order.cutoff]) {
+        Ok(mut records) => write_atomic(&path, &order_record::encode(&records.remove(0)))
+            .map_err(|e| format!("{}: {e}", path.display())),
+        Err(why) => {
+            // A point continued from a checkpoint without its earlier frames still finishes.
+            eprintln!("{}: no order record written: {why}", dir.display());
+            Ok(())
+        }
+    }
+}
+
+/// The order records of the finished point in `dir` for each of `cutoffs`: built from its
+/// kept frames where they are here (any cutoff), else its `order-record.bin` (its own
+/// cutoff only). The frames must cover the averaging window of `config`.
+pub fn order_records(
+    dir: &Path,
+    config: &Config,
+    cutoffs: &[f64],
+) -> Result<Vec<OrderRecord>, String> {
+    let per_cycle = config.protocol.samples_per_cycle as usize;
+    let frames_path = dir.join("frames.txt");
+    if let Ok(text) = fs::read_to_string(&frames_path) {
+        let frames = crate::io::frames::parse_frames(&text);
+        let expected = crate::protocol::run::averaged_cycles(config) as usize * per_cycle;
+        if frames.len() != expected {
+            return Err(format!(
+                "{} holds {} whole frames, the averaging window has {expected} samples",
+                frames_path.display(),
+                frames.len()
+            ));
+        }
+        return cutoffs
+            .iter()
+            .map(|&c| OrderRecord::from_frames(&frames, c, per_cycle))
+            .collect();
+    }
+    let path = dir.join(order_record::FILE_NAME);
+    let bytes = fs::read(&path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => "no frames.txt and no order record".to_string(),
+        _ => format!("{}: {e}", path.display()),
+    })?;
+    let record = order_record::decode(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(vec![record])
 }
 
 /// Cost per particle-step of a sweep point, dry and wet, for the estimate printed before a

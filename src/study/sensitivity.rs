@@ -1,17 +1,17 @@
-//! Classification sensitivity: the same kept frames classified with other q6 windows,
-//! neighbour cutoffs and minimum neighbour counts, and each classifier scored against the
-//! numbers the paper reports (docs/MODEL.md, "What the paper reports").
+//! Classification sensitivity: the same runs read under other readings, q6 windows,
+//! neighbour cutoffs and neighbour conditions, from their order records (or from their kept
+//! frames, one record per cutoff), and each classifier scored against the numbers the paper
+//! reports (docs/MODEL.md, "What the paper reports").
 
-use crate::analysis::order::{classify, OrderAnalysis, OrderClass};
-use crate::analysis::statistics::{mean, sample_sd, standard_error};
-use crate::config::Order;
+use crate::analysis::record::OrderRecord;
+use crate::analysis::statistics::{mean, sample_sd};
+use crate::config::{Order, Scheme};
 use crate::study::plot::state_point;
 use crate::study::ResultRow;
-use crate::Vec2;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-/// The three settings the paper leaves open.
+/// The settings the paper leaves open.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Classifier {
     pub cutoff: f64,
@@ -19,6 +19,7 @@ pub struct Classifier {
     pub min_neighbors: usize,
     pub hexagonal_min_neighbors: usize,
     pub square_exactly_four: bool,
+    pub scheme: Scheme,
 }
 
 impl Classifier {
@@ -29,6 +30,16 @@ impl Classifier {
             min_neighbors: order.min_neighbors,
             hexagonal_min_neighbors: order.hexagonal_min_neighbors,
             square_exactly_four: order.square_exactly_four,
+            scheme: order.scheme,
+        }
+    }
+
+    /// The window in words: `±0.03`, or `–` for the nearest reading (which has none).
+    pub fn width(&self) -> String {
+        if self.scheme == Scheme::Nearest {
+            "–".to_string()
+        } else {
+            format!("±{}", self.window)
         }
     }
 
@@ -43,9 +54,14 @@ impl Classifier {
         Ok(())
     }
 
-    /// The neighbour conditions in words: `N_b ≥ 3`, with `hex ≥ 6` and `sq = 4` where set.
+    /// The scheme (unless windows) and the neighbour conditions in words: `N_b ≥ 3`, with
+    /// `hex ≥ 6` and `sq = 4` where set.
     pub fn neighbours(&self) -> String {
-        let mut text = format!("N_b ≥ {}", self.min_neighbors);
+        let mut text = match self.scheme {
+            Scheme::Windows => String::new(),
+            other => format!("{}, ", other.name()),
+        };
+        let _ = write!(text, "N_b ≥ {}", self.min_neighbors);
         if self.hexagonal_min_neighbors > self.min_neighbors {
             let _ = write!(text, ", hex ≥ {}", self.hexagonal_min_neighbors);
         }
@@ -62,6 +78,7 @@ impl Classifier {
             min_neighbors: self.min_neighbors,
             hexagonal_min_neighbors: self.hexagonal_min_neighbors,
             square_exactly_four: self.square_exactly_four,
+            scheme: self.scheme,
             ..base.clone()
         }
     }
@@ -72,6 +89,7 @@ impl Classifier {
             && self.min_neighbors == other.min_neighbors
             && self.hexagonal_min_neighbors == other.hexagonal_min_neighbors
             && self.square_exactly_four == other.square_exactly_four
+            && self.scheme == other.scheme
     }
 }
 
@@ -84,73 +102,54 @@ pub struct PointFractions {
     /// Per classifier, in the order given.
     pub f_hex: Vec<f64>,
     pub f_sq: Vec<f64>,
-    /// Standard errors of the per-cycle means (the frames split into `averaged_cycles`
-    /// equal blocks), as the run's own error bar; `None` with fewer than two cycles.
+    /// Standard errors of the per-cycle means, as the run's own error bar; `None` with fewer
+    /// than two cycles, and for the time-averaged reading (one value per run).
     pub f_hex_se: Vec<Option<f64>>,
     pub f_sq_se: Vec<Option<f64>>,
+    /// The largest change of a fraction that the record's q6 cells can cause under any of
+    /// the classifiers (zero for rules whose boundaries are cell edges).
+    pub largest_error: f64,
 }
 
 impl PointFractions {
-    /// Classify every frame with every classifier; q6 is computed once per cutoff.
+    /// Read the run's order records (one per cutoff the classifiers use) with every
+    /// classifier. A classifier whose cutoff no record has is an error.
     pub fn measure(
         sweep: &str,
         row: ResultRow,
-        frames: &[(u64, Vec<Vec2>)],
+        records: &[OrderRecord],
         base: &Order,
         classifiers: &[Classifier],
-    ) -> PointFractions {
-        // Per classifier, the per-frame fractions.
-        let mut hex_frames = vec![Vec::with_capacity(frames.len()); classifiers.len()];
-        let mut sq_frames = vec![Vec::with_capacity(frames.len()); classifiers.len()];
-        let mut analysis = OrderAnalysis::default();
-        let mut cutoffs: Vec<f64> = classifiers.iter().map(|c| c.cutoff).collect();
-        cutoffs.sort_by(f64::total_cmp);
-        cutoffs.dedup();
-        for (_, positions) in frames {
-            let n = positions.len().max(1) as f64;
-            for &cutoff in &cutoffs {
-                let rule = Order {
-                    cutoff,
-                    ..base.clone()
-                };
-                let orders = analysis.analyze(positions, &rule);
-                for (k, c) in classifiers.iter().enumerate() {
-                    if c.cutoff != cutoff {
-                        continue;
-                    }
-                    let rule = c.rule(base);
-                    let (mut hex, mut sq) = (0usize, 0usize);
-                    for o in &orders {
-                        match classify(o.q6, o.neighbors, &rule) {
-                            OrderClass::Hexagonal => hex += 1,
-                            OrderClass::Square => sq += 1,
-                            OrderClass::Disordered => {}
-                        }
-                    }
-                    hex_frames[k].push(hex as f64 / n);
-                    sq_frames[k].push(sq as f64 / n);
-                }
-            }
-        }
-        let cycles = row.averaged_cycles.max(1) as usize;
-        let block_error = |values: &[f64]| {
-            let per_block = values.len() / cycles;
-            if per_block == 0 || !values.len().is_multiple_of(cycles) {
-                return None;
-            }
-            let means: Vec<f64> = values.chunks(per_block).map(mean).collect();
-            standard_error(&means)
-        };
-        let mean_of = |values: &Vec<f64>| if values.is_empty() { 0.0 } else { mean(values) };
-        PointFractions {
+    ) -> Result<PointFractions, String> {
+        let mut point = PointFractions {
             sweep: sweep.to_owned(),
-            frames: frames.len(),
-            f_hex: hex_frames.iter().map(mean_of).collect(),
-            f_sq: sq_frames.iter().map(mean_of).collect(),
-            f_hex_se: hex_frames.iter().map(|v| block_error(v)).collect(),
-            f_sq_se: sq_frames.iter().map(|v| block_error(v)).collect(),
+            frames: records.first().map_or(0, OrderRecord::samples),
+            f_hex: Vec::with_capacity(classifiers.len()),
+            f_sq: Vec::with_capacity(classifiers.len()),
+            f_hex_se: Vec::with_capacity(classifiers.len()),
+            f_sq_se: Vec::with_capacity(classifiers.len()),
+            largest_error: 0.0,
             row,
+        };
+        for c in classifiers {
+            let rule = c.rule(base);
+            let record = records
+                .iter()
+                .find(|r| r.refuses(&rule).is_none())
+                .ok_or_else(|| {
+                    records
+                        .first()
+                        .and_then(|r| r.refuses(&rule))
+                        .unwrap_or_else(|| format!("{}: no order record", point.row.point))
+                })?;
+            let (hex, sq) = record.fractions(&rule);
+            point.largest_error = point.largest_error.max(record.largest_error(&rule));
+            point.f_hex.push(hex.mean);
+            point.f_sq.push(sq.mean);
+            point.f_hex_se.push(hex.standard_error);
+            point.f_sq_se.push(sq.standard_error);
         }
+        Ok(point)
     }
 }
 
@@ -326,15 +325,15 @@ pub fn score(
             .and_then(|k| deviation(points, k).0);
         let _ = writeln!(
             md,
-            "**Closest to the paper:** cutoff r_q = {}, window ±{}, {} (RMS {}). \
+            "**Closest to the paper:** cutoff r_q = {}, window {}, {} (RMS {}). \
              **Default** (frozen by validation case 13 on reference packings, not by this \
-             score): cutoff {}, window ±{}, {} (RMS {}).\n",
+             score): cutoff {}, window {}, {} (RMS {}).\n",
             c.cutoff,
-            c.window,
+            c.width(),
             c.neighbours(),
             fmt(*rms),
             default.cutoff,
-            default.window,
+            default.width(),
             default.neighbours(),
             fmt(default_rms)
         );
@@ -356,9 +355,9 @@ pub fn score(
         let mark = if c.same(default) { " (default)" } else { "" };
         let _ = write!(
             md,
-            "| {}{mark} | ±{} | {} |",
+            "| {}{mark} | {} | {} |",
             c.cutoff,
-            c.window,
+            c.width(),
             c.neighbours()
         );
         for v in values {
@@ -402,9 +401,9 @@ pub fn score(
             let mark = if c.same(default) { " (default)" } else { "" };
             let _ = write!(
                 md,
-                "| {}{mark} | ±{} | {} |",
+                "| {}{mark} | {} | {} |",
                 c.cutoff,
-                c.window,
+                c.width(),
                 c.neighbours()
             );
             for p in &reps {
@@ -416,14 +415,14 @@ pub fn score(
 
     let mut csv = String::from(
         "sweep,point,P,A,gamma_b,N,wet,seed,frames,cutoff,window,min_neighbors,\
-         hexagonal_min_neighbors,square_exactly_four,f_hex,f_hex_se,f_sq,f_sq_se\n",
+         hexagonal_min_neighbors,square_exactly_four,scheme,f_hex,f_hex_se,f_sq,f_sq_se\n",
     );
     for p in points {
         for (k, c) in classifiers.iter().enumerate() {
             let r = &p.row;
             let _ = writeln!(
                 csv,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 p.sweep,
                 r.point,
                 r.period,
@@ -438,6 +437,7 @@ pub fn score(
                 c.min_neighbors,
                 c.hexagonal_min_neighbors,
                 c.square_exactly_four,
+                c.scheme.name(),
                 p.f_hex[k],
                 optional(p.f_hex_se[k]),
                 p.f_sq[k],
@@ -469,7 +469,8 @@ pub fn states(points: &[PointFractions], classifiers: &[Classifier]) -> (String,
     );
     let mut csv = String::from(
         "sweep,state,seeds,cutoff,window,min_neighbors,hexagonal_min_neighbors,\
-         square_exactly_four,f_hex,f_hex_seed_sd,f_hex_block_se,f_sq,f_sq_seed_sd,f_sq_block_se\n",
+         square_exactly_four,scheme,f_hex,f_hex_seed_sd,f_hex_block_se,f_sq,f_sq_seed_sd,\
+         f_sq_block_se\n",
     );
     let fmt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3}"));
     for ((sweep, state), runs) in &groups {
@@ -487,9 +488,9 @@ pub fn states(points: &[PointFractions], classifiers: &[Classifier]) -> (String,
             let sq_block = block(|p, k| p.f_sq_se[k]);
             let _ = writeln!(
                 md,
-                "| {sweep} | {state} | {} | ±{}, {} | {:.3} ± {} ({}) | {:.3} ± {} ({}) |",
+                "| {sweep} | {state} | {} | {}, {} | {:.3} ± {} ({}) | {:.3} ± {} ({}) |",
                 runs.len(),
-                c.window,
+                c.width(),
                 c.neighbours(),
                 mean(&hex),
                 fmt(sample_sd(&hex)),
@@ -500,13 +501,14 @@ pub fn states(points: &[PointFractions], classifiers: &[Classifier]) -> (String,
             );
             let _ = writeln!(
                 csv,
-                "{sweep},{state},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{sweep},{state},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 runs.len(),
                 c.cutoff,
                 c.window,
                 c.min_neighbors,
                 c.hexagonal_min_neighbors,
                 c.square_exactly_four,
+                c.scheme.name(),
                 mean(&hex),
                 optional(sample_sd(&hex)),
                 optional(hex_block),
@@ -522,6 +524,7 @@ pub fn states(points: &[PointFractions], classifiers: &[Classifier]) -> (String,
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Vec2;
 
     /// A perfect triangular patch: the interior disks are hexagonal under every cutoff that
     /// takes the first shell only, and a wider window never classifies fewer.
@@ -554,10 +557,12 @@ mod tests {
                 min_neighbors: 3,
                 hexagonal_min_neighbors: 3,
                 square_exactly_four: false,
+                scheme: Scheme::Windows,
             })
             .collect();
+        let record = OrderRecord::from_frames(&[(0, positions)], 1.2, 1).unwrap();
         let p =
-            PointFractions::measure("t", row, &[(0, positions)], &Order::default(), &classifiers);
+            PointFractions::measure("t", row, &[record], &Order::default(), &classifiers).unwrap();
         for w in p.f_hex.windows(2) {
             assert!(w[1] >= w[0], "{:?}", p.f_hex);
         }

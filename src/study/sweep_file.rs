@@ -636,37 +636,59 @@ pub fn passed_health_of(config: &Config, extremes: &crate::protocol::run::Extrem
         .admit(extremes.max_pair_overlap, extremes.max_wall_overlap)
 }
 
-/// A finished point's summary for the classification of `config`, from the frames its run
-/// kept: the trajectory does not depend on the classifier, so a change of `[order]` needs
-/// no new run. `None` unless `config` differs from the run's only in `[order]` and the frames
-/// cover the whole averaging window.
-pub fn reclassify(summary: &RunSummary, config: &Config, frames_text: &str) -> Option<RunSummary> {
-    use crate::analysis::order::{fractions, OrderAnalysis};
-    use crate::protocol::run::Estimate;
+/// What a finished point's classification can be redone from.
+pub enum OrderSource<'a> {
+    /// The text of its `frames.txt`: any rule.
+    Frames(&'a str),
+    /// Its order record: the rules it reads exactly (its cutoff, boundaries on its cells).
+    Record(&'a crate::analysis::record::OrderRecord),
+}
+
+/// A finished point's summary for the classification of `config`, from the frames or the
+/// order record its run kept: the trajectory does not depend on the classifier, so a change
+/// of `[order]` needs no new run. `None` unless `config` differs from the run's only in
+/// `[order]` and the source covers the whole averaging window (and, for a record, reads the
+/// rule exactly).
+pub fn reclassify(
+    summary: &RunSummary,
+    config: &Config,
+    source: OrderSource,
+) -> Option<RunSummary> {
+    use crate::analysis::record::fractions_of_frames;
     if !same_dynamics(&summary.config, config) || !passed_health_of(config, &summary.extremes) {
         return None;
     }
     let per_cycle = config.protocol.samples_per_cycle as usize;
-    let frames = crate::io::frames::parse_frames(frames_text);
-    if frames.len() != summary.averaged_cycles as usize * per_cycle {
-        return None;
-    }
+    let samples = summary.averaged_cycles as usize * per_cycle;
     let first = summary.steps - summary.averaged_cycles * summary.steps_per_cycle;
-    if frames.first().is_none_or(|f| f.0 <= first) || frames.last()?.0 != summary.steps {
-        return None;
-    }
-    let mut analysis = OrderAnalysis::default();
-    let blocks = summary.averaged_cycles as usize;
-    let (mut hex, mut sq) = (vec![0.0; blocks], vec![0.0; blocks]);
-    for (k, (_, positions)) in frames.iter().enumerate() {
-        let f = fractions(&analysis.analyze(positions, &config.order));
-        hex[k / per_cycle] += f.hexagonal / per_cycle as f64;
-        sq[k / per_cycle] += f.square / per_cycle as f64;
-    }
+    let (f_hex, f_sq) = match source {
+        OrderSource::Frames(text) => {
+            let frames = crate::io::frames::parse_frames(text);
+            if frames.len() != samples
+                || frames.first().is_none_or(|f| f.0 <= first)
+                || frames.last()?.0 != summary.steps
+            {
+                return None;
+            }
+            fractions_of_frames(&frames, &config.order, per_cycle).ok()?
+        }
+        OrderSource::Record(record) => {
+            let exact = record.refuses(&config.order).is_none()
+                && record.largest_error(&config.order) == 0.0;
+            if !exact
+                || record.samples() != samples
+                || record.steps.first().is_none_or(|&s| s <= first)
+                || record.steps.last() != Some(&summary.steps)
+            {
+                return None;
+            }
+            record.fractions(&config.order)
+        }
+    };
     Some(RunSummary {
         config: config.clone(),
-        f_hex: Estimate::from_blocks(&hex),
-        f_sq: Estimate::from_blocks(&sq),
+        f_hex,
+        f_sq,
         classified_from_frames: true,
         ..summary.clone()
     })

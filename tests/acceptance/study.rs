@@ -251,10 +251,10 @@ fn sensitivity_reclassifies_the_kept_frames() {
         let f: Vec<&str> = line.split(',').collect();
         if f[9] == "1.2" && f[10] == "0.03" {
             let row = results.iter().find(|r| r.point == f[1]).unwrap();
-            let f_hex: f64 = f[14].parse().unwrap();
+            let f_hex: f64 = f[15].parse().unwrap();
             assert!((f_hex - row.f_hex).abs() < 1e-12, "{line} vs {}", row.f_hex);
             // So does the block error, the standard error of the per-cycle means.
-            let se: Option<f64> = f[15].parse().ok();
+            let se: Option<f64> = f[16].parse().ok();
             match (se, row.f_hex_se) {
                 (Some(a), Some(b)) => assert!((a - b).abs() < 1e-12, "{line} vs {b}"),
                 (a, b) => assert_eq!(a.is_some(), b.is_some(), "{line}"),
@@ -274,6 +274,60 @@ fn sensitivity_reclassifies_the_kept_frames() {
     );
     let err = failed(&swirl(&["sensitivity", d, "--windows", "0"]));
     assert!(err.contains("window 0"), "{err}");
+}
+
+/// Every finished sweep point keeps an order record; without its frames the record gives
+/// every named reading exactly as the frames did, and a fresh checkout (records, no frames)
+/// can still be read under a new rule, by `swirl sensitivity` and by a sweep with a new
+/// `[order]`.
+#[test]
+fn order_records_read_every_reading_like_the_frames() {
+    let dir = local_sweep("records");
+    let d = dir.to_str().unwrap();
+    let points: Vec<PathBuf> = rows(&dir)
+        .iter()
+        .map(|r| dir.join("points").join(&r.point))
+        .collect();
+    for p in &points {
+        let record = std::fs::metadata(p.join("order-record.bin")).unwrap();
+        let frames = std::fs::metadata(p.join("frames.txt")).unwrap();
+        assert!(record.len() * 4 < frames.len(), "{}", p.display());
+    }
+    let readings = |out: &str| {
+        let report = scratch(out);
+        ok(&swirl(&[
+            "sensitivity",
+            d,
+            "--readings",
+            "all",
+            "--out",
+            report.to_str().unwrap(),
+        ]));
+        std::fs::read_to_string(report.join("points.csv")).unwrap()
+    };
+    let from_frames = readings("records-frames");
+    assert_eq!(from_frames.lines().count(), 1 + 6 * 5);
+    for p in &points {
+        std::fs::remove_file(p.join("frames.txt")).unwrap();
+    }
+    assert_eq!(readings("records-only"), from_frames, "bit for bit");
+    // Another cutoff needs the frames.
+    let err = failed(&swirl(&["sensitivity", d, "--cutoffs", "1.3"]));
+    assert!(err.contains("cutoff"), "{err}");
+    // A sweep with another reading is reclassified from the records, not rerun.
+    let out = swirl(&[
+        "sweep",
+        TINY,
+        "--fidelity",
+        "quick",
+        "--set",
+        "order.scheme=nearest",
+        "--out",
+        d,
+    ]);
+    ok(&out);
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(log.matches("reclassified ").count(), 6, "{log}");
 }
 
 #[test]

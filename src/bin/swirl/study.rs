@@ -257,20 +257,45 @@ pub fn plot(args: PlotArgs) -> Result<(), String> {
 }
 
 pub fn sensitivity(args: SensitivityArgs) -> Result<(), String> {
+    use swirl::analysis::order::{reading, READINGS};
+    use swirl::config::Scheme;
     use swirl::study::sensitivity::{score, states, Classifier};
     let mut classifiers = Vec::new();
-    for &cutoff in &args.cutoffs {
+    if !args.readings.is_empty() {
+        let names: Vec<&str> = if args.readings.iter().any(|r| r == "all") {
+            READINGS.to_vec()
+        } else {
+            args.readings.iter().map(String::as_str).collect()
+        };
+        for name in names {
+            classifiers.push(Classifier::from_order(&reading(name)?));
+        }
+    }
+    let schemes = args
+        .schemes
+        .iter()
+        .map(|s| Scheme::parse(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let grid_cutoffs: &[f64] = if args.readings.is_empty() {
+        &args.cutoffs
+    } else {
+        &[]
+    };
+    for &cutoff in grid_cutoffs {
         for &window in &args.windows {
             for &min_neighbors in &args.min_neighbors {
                 for &hexagonal_min_neighbors in &args.hexagonal_min_neighbors {
                     for &square_exactly_four in &args.square_exactly_four {
-                        classifiers.push(Classifier {
-                            cutoff,
-                            window,
-                            min_neighbors,
-                            hexagonal_min_neighbors,
-                            square_exactly_four,
-                        });
+                        for &scheme in &schemes {
+                            classifiers.push(Classifier {
+                                cutoff,
+                                window,
+                                min_neighbors,
+                                hexagonal_min_neighbors,
+                                square_exactly_four,
+                                scheme,
+                            });
+                        }
                     }
                 }
             }
@@ -284,7 +309,10 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<(), String> {
         eprintln!("{line}");
     }
     if points.is_empty() {
-        return Err("no point with frames.txt found in the given sweep folders".into());
+        return Err(
+            "no finished point with frames.txt or an order record in the given sweep folders"
+                .into(),
+        );
     }
     let default = Classifier::from_order(&Config::default().order);
     let (mut table, csv) = score(&points, &classifiers, &default);

@@ -6,7 +6,7 @@ use super::super::packings::{
 };
 use super::super::CaseReport;
 use crate::analysis::order::{classify, DiskOrder, OrderAnalysis, OrderClass};
-use crate::config::{Config, Order};
+use crate::config::{Config, Order, Scheme};
 use crate::protocol::init::random_positions;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -41,7 +41,7 @@ impl Reference {
         let n = self.disks.len().max(1) as f64;
         let (mut hex, mut sq) = (0usize, 0usize);
         for d in &self.disks {
-            match classify(d.q6, d.neighbors, rule) {
+            match classify(d.bonds(), rule) {
                 OrderClass::Hexagonal => hex += 1,
                 OrderClass::Square => sq += 1,
                 OrderClass::Disordered => {}
@@ -89,6 +89,7 @@ pub fn legacy(window: f64) -> Order {
         min_neighbors: 3,
         hexagonal_min_neighbors: 3,
         square_exactly_four: false,
+        scheme: Scheme::Windows,
     }
 }
 

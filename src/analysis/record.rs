@@ -1,0 +1,412 @@
+//! Order records: the per-disk bond order of every sample of a run's averaging window, from
+//! which any reading of the classification (`config::Scheme`, its windows and neighbour
+//! conditions) gives the run's `f_hex` and `f_sq` without the trajectory. The neighbour
+//! cutoff is fixed per record.
+//!
+//! A record holds, at every sample and for every disk, the q6 as the index of its cell of
+//! width [`Q6_QUANTUM`], the neighbour count and the symmetry flag `|ψ_6| ≥ |ψ_4|`; and for
+//! every disk, the exact sum of its q6 over the samples at each neighbour count (for the
+//! time-averaged reading). A rule reads a cell by its midpoint, so a rule whose q6 boundaries
+//! are cell edges (every centre and window a multiple of the quantum, as all the named
+//! readings are) classifies every disk-sample as the exact q6 would, unless that q6 lay within
+//! [`EDGE_TOLERANCE`] of a cell edge; the record counts those (`edge_samples`, zero in every
+//! record so far). For any other rule, [`OrderRecord::largest_error`] bounds what the
+//! quantisation can change.
+
+use crate::analysis::order::{classify, Bonds, OrderAnalysis, OrderClass};
+use crate::config::{Order, Scheme};
+use crate::protocol::run::Estimate;
+use crate::Vec2;
+
+/// Width of a q6 cell: 5·10⁻⁵, so that the reference values (0.7408, 0.5863), the windows in
+/// steps of 0.005, and the nearest reading's cell edges (half-way values, 0.50905, 0.66355,
+/// 0.8704) are all cell edges.
+pub const Q6_QUANTUM: f64 = 5e-5;
+
+/// A q6 this close to a cell edge (in q6) may fall on either side of a boundary placed there,
+/// depending on the rounding of the comparison; such disk-samples are counted.
+pub const EDGE_TOLERANCE: f64 = 1e-12;
+
+/// Neighbour counts above this share the last bin of the per-disk sums.
+pub const LAST_BIN: usize = 15;
+
+/// One disk's sums over the samples of the window, per neighbour count `0..=LAST_BIN`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiskSums {
+    pub samples: [u32; LAST_BIN + 1],
+    pub q6: [f64; LAST_BIN + 1],
+}
+
+impl Default for DiskSums {
+    fn default() -> Self {
+        DiskSums {
+            samples: [0; LAST_BIN + 1],
+            q6: [0.0; LAST_BIN + 1],
+        }
+    }
+}
+
+/// The per-disk bond order of every sample of an averaging window.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderRecord {
+    /// The neighbour cutoff the q6 were computed with.
+    pub cutoff: f64,
+    pub disks: usize,
+    pub samples_per_cycle: usize,
+    /// The step of every sample.
+    pub steps: Vec<u64>,
+    /// Per sample, per disk: the q6 cell `floor(q6 / Q6_QUANTUM)`.
+    pub cells: Vec<u16>,
+    /// Per sample, per disk: the neighbour count (below 128) with the symmetry flag in bit 7.
+    pub bonds: Vec<u8>,
+    pub sums: Vec<DiskSums>,
+    /// `(edge, disk-samples)`: how many q6 lay within `EDGE_TOLERANCE` of the cell edge
+    /// `edge · Q6_QUANTUM`, in edge order.
+    pub edges: Vec<(u32, u64)>,
+}
+
+const SYMMETRY_BIT: u8 = 0x80;
+
+impl OrderRecord {
+    /// The record of `frames` (the positions at every sample of the window, as kept in
+    /// `frames.txt`) with neighbour cutoff `cutoff`.
+    pub fn from_frames(
+        frames: &[(u64, Vec<Vec2>)],
+        cutoff: f64,
+        samples_per_cycle: usize,
+    ) -> Result<OrderRecord, String> {
+        let disks = frames.first().map_or(0, |f| f.1.len());
+        let rule = Order {
+            cutoff,
+            ..Order::default()
+        };
+        let mut record = OrderRecord {
+            cutoff,
+            disks,
+            samples_per_cycle,
+            steps: Vec::with_capacity(frames.len()),
+            cells: Vec::with_capacity(frames.len() * disks),
+            bonds: Vec::with_capacity(frames.len() * disks),
+            sums: vec![DiskSums::default(); disks],
+            edges: Vec::new(),
+        };
+        let mut edges = std::collections::BTreeMap::<u32, u64>::new();
+        let mut analysis = OrderAnalysis::default();
+        for (step, positions) in frames {
+            if positions.len() != disks {
+                return Err(format!(
+                    "the frame of step {step} has {} disks, the first {disks}",
+                    positions.len()
+                ));
+            }
+            record.steps.push(*step);
+            for (i, o) in analysis.analyze(positions, &rule).iter().enumerate() {
+                if o.neighbors >= SYMMETRY_BIT as usize {
+                    return Err(format!(
+                        "disk {i} has {} neighbours at step {step}: a record holds fewer than {}",
+                        o.neighbors, SYMMETRY_BIT
+                    ));
+                }
+                let scaled = o.q6 / Q6_QUANTUM;
+                let cell = scaled.floor();
+                if (scaled - scaled.round()).abs() * Q6_QUANTUM < EDGE_TOLERANCE {
+                    *edges.entry(scaled.round() as u32).or_default() += 1;
+                }
+                record.cells.push(cell as u16);
+                record.bonds.push(
+                    o.neighbors as u8
+                        | if o.hexagonal_symmetry {
+                            SYMMETRY_BIT
+                        } else {
+                            0
+                        },
+                );
+                let bin = o.neighbors.min(LAST_BIN);
+                record.sums[i].samples[bin] += 1;
+                record.sums[i].q6[bin] += o.q6;
+            }
+        }
+        record.edges = edges.into_iter().collect();
+        Ok(record)
+    }
+
+    pub fn samples(&self) -> usize {
+        self.steps.len()
+    }
+
+    /// Disk `i` at sample `k`, its q6 read as its cell's midpoint.
+    pub fn disk(&self, k: usize, i: usize) -> Bonds {
+        let at = k * self.disks + i;
+        let b = self.bonds[at];
+        Bonds {
+            q6: (self.cells[at] as f64 + 0.5) * Q6_QUANTUM,
+            neighbors: (b & !SYMMETRY_BIT) as usize,
+            hexagonal_symmetry: b & SYMMETRY_BIT != 0,
+        }
+    }
+
+    /// Why `rule` cannot be read from this record, if it cannot.
+    pub fn refuses(&self, rule: &Order) -> Option<String> {
+        if (rule.cutoff - self.cutoff).abs() > 1e-12 {
+            return Some(format!(
+                "the record's q6 were computed with cutoff {} σ, the rule asks for {} σ \
+                 (a new cutoff needs the frames or a new run)",
+                self.cutoff, rule.cutoff
+            ));
+        }
+        if rule.scheme == Scheme::TimeAveraged
+            && (rule.min_neighbors > LAST_BIN || rule.hexagonal_min_neighbors > LAST_BIN)
+        {
+            return Some(format!(
+                "the record keeps neighbour counts up to {LAST_BIN} for the time-averaged reading"
+            ));
+        }
+        None
+    }
+
+    /// The largest change of `f_hex` (and of `f_sq`) that reading q6 by its cell can cause
+    /// under `rule`: the share of disk-samples in a cell that a boundary of the rule cuts,
+    /// plus those within `EDGE_TOLERANCE` of an edge a boundary lies on. Zero for a rule whose
+    /// boundaries are cell edges no q6 lay on. The time-averaged reading uses exact sums: its
+    /// error is zero.
+    pub fn largest_error(&self, rule: &Order) -> f64 {
+        let total = (self.cells.len()).max(1) as f64;
+        if rule.scheme == Scheme::TimeAveraged {
+            return 0.0;
+        }
+        let (mut cut, mut at_edges) = (Vec::new(), 0u64);
+        for b in crate::analysis::order::q6_boundaries(rule) {
+            let scaled = b / Q6_QUANTUM;
+            if (scaled - scaled.round()).abs() < 1e-6 {
+                let edge = scaled.round() as u32;
+                at_edges += self
+                    .edges
+                    .iter()
+                    .filter(|e| e.0 == edge)
+                    .map(|e| e.1)
+                    .sum::<u64>();
+            } else if (0.0..=u16::MAX as f64).contains(&scaled) {
+                cut.push(scaled.floor() as u16);
+            }
+        }
+        let cut_samples = self.cells.iter().filter(|c| cut.contains(c)).count() as u64;
+        (cut_samples + at_edges) as f64 / total
+    }
+
+    /// `f_hex` and `f_sq` of the window under `rule`, as the run's summary gives them: the
+    /// mean of the per-cycle means, with their standard error. The time-averaged reading
+    /// gives one value for the whole window (no block error).
+    pub fn fractions(&self, rule: &Order) -> (Estimate, Estimate) {
+        if rule.scheme == Scheme::TimeAveraged {
+            let (hex, sq) = self.time_averaged(rule);
+            let one = |v: f64| Estimate {
+                mean: v,
+                standard_error: None,
+                blocks: 1,
+            };
+            return (one(hex), one(sq));
+        }
+        let per_cycle = self.samples_per_cycle.max(1);
+        let blocks = self.samples().div_ceil(per_cycle);
+        let (mut hex, mut sq) = (vec![0.0; blocks], vec![0.0; blocks]);
+        let n = self.disks.max(1) as f64;
+        for k in 0..self.samples() {
+            let (mut h, mut s) = (0usize, 0usize);
+            for i in 0..self.disks {
+                match classify(self.disk(k, i), rule) {
+                    OrderClass::Hexagonal => h += 1,
+                    OrderClass::Square => s += 1,
+                    OrderClass::Disordered => {}
+                }
+            }
+            hex[k / per_cycle] += (h as f64 / n) / per_cycle as f64;
+            sq[k / per_cycle] += (s as f64 / n) / per_cycle as f64;
+        }
+        (Estimate::from_blocks(&hex), Estimate::from_blocks(&sq))
+    }
+
+    /// Per-sample `(f_hex, f_sq)` under `rule` (an instantaneous reading).
+    pub fn sample_fractions(&self, rule: &Order) -> Vec<(f64, f64)> {
+        let n = self.disks.max(1) as f64;
+        (0..self.samples())
+            .map(|k| {
+                let (mut h, mut s) = (0usize, 0usize);
+                for i in 0..self.disks {
+                    match classify(self.disk(k, i), rule) {
+                        OrderClass::Hexagonal => h += 1,
+                        OrderClass::Square => s += 1,
+                        OrderClass::Disordered => {}
+                    }
+                }
+                (h as f64 / n, s as f64 / n)
+            })
+            .collect()
+    }
+
+    /// Each disk's class under the time-averaged reading of `rule` (see `Scheme`).
+    pub fn time_averaged_classes(&self, rule: &Order) -> Vec<OrderClass> {
+        let samples = self.samples();
+        self.sums
+            .iter()
+            .map(|d| {
+                let from = rule.min_neighbors.min(LAST_BIN);
+                let counted: u32 = d.samples[from..].iter().sum();
+                if counted == 0 || (2 * counted as usize) < samples {
+                    return OrderClass::Disordered;
+                }
+                let q6: f64 = d.q6[from..].iter().sum::<f64>() / counted as f64;
+                let bonds: u64 = (from..=LAST_BIN)
+                    .map(|nb| nb as u64 * d.samples[nb] as u64)
+                    .sum();
+                let neighbors = (bonds as f64 / counted as f64).round() as usize;
+                let windows = Order {
+                    scheme: Scheme::Windows,
+                    ..rule.clone()
+                };
+                classify(
+                    Bonds {
+                        q6,
+                        neighbors,
+                        hexagonal_symmetry: true,
+                    },
+                    &windows,
+                )
+            })
+            .collect()
+    }
+
+    fn time_averaged(&self, rule: &Order) -> (f64, f64) {
+        let classes = self.time_averaged_classes(rule);
+        let n = self.disks.max(1) as f64;
+        let count = |c| classes.iter().filter(|&&x| x == c).count() as f64 / n;
+        (count(OrderClass::Hexagonal), count(OrderClass::Square))
+    }
+
+    /// The mean `f_hex` under `rule` (shorthand for tables).
+    pub fn mean_f_hex(&self, rule: &Order) -> f64 {
+        self.fractions(rule).0.mean
+    }
+}
+
+/// `f_hex` and `f_sq` of `frames` under `rule` computed from the positions, the way a record
+/// would give them: the reference a record's reading is checked against.
+pub fn fractions_of_frames(
+    frames: &[(u64, Vec<Vec2>)],
+    rule: &Order,
+    samples_per_cycle: usize,
+) -> Result<(Estimate, Estimate), String> {
+    if rule.scheme == Scheme::TimeAveraged {
+        let record = OrderRecord::from_frames(frames, rule.cutoff, samples_per_cycle)?;
+        return Ok(record.fractions(rule));
+    }
+    let mut analysis = OrderAnalysis::default();
+    let per_cycle = samples_per_cycle.max(1);
+    let blocks = frames.len().div_ceil(per_cycle);
+    let (mut hex, mut sq) = (vec![0.0; blocks], vec![0.0; blocks]);
+    for (k, (_, positions)) in frames.iter().enumerate() {
+        let orders = analysis.analyze(positions, rule);
+        let n = orders.len().max(1) as f64;
+        let count = |c| orders.iter().filter(|o| o.class == c).count() as f64 / n;
+        hex[k / per_cycle] += count(OrderClass::Hexagonal) / per_cycle as f64;
+        sq[k / per_cycle] += count(OrderClass::Square) / per_cycle as f64;
+    }
+    Ok((Estimate::from_blocks(&hex), Estimate::from_blocks(&sq)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::order::{reading, READINGS};
+    use crate::io::order_record::{decode, encode};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Frames of a hexagonal patch, a square patch and a gas, each disk moved by noise that
+    /// grows over the frames, so that every class and every boundary region is visited.
+    fn frames() -> Vec<(u64, Vec<Vec2>)> {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut base = Vec::new();
+        for i in 0..12 {
+            for j in 0..12 {
+                base.push(Vec2::new(
+                    i as f64 + 0.5 * j as f64,
+                    j as f64 * 0.75f64.sqrt(),
+                ));
+                base.push(Vec2::new(30.0 + i as f64, j as f64));
+                base.push(Vec2::new(
+                    60.0 + rng.gen_range(0.0..20.0),
+                    rng.gen_range(0.0..20.0),
+                ));
+            }
+        }
+        (0..24)
+            .map(|k| {
+                let noise = 0.01 * k as f64;
+                let positions = base
+                    .iter()
+                    .map(|p| {
+                        *p + Vec2::new(rng.gen_range(-noise..=noise), rng.gen_range(-noise..=noise))
+                    })
+                    .collect();
+                (100 * (k + 1) as u64, positions)
+            })
+            .collect()
+    }
+
+    /// Every named reading and a few of the family's windows read from the stored record
+    /// give the fractions of the positions bit for bit: their boundaries are cell edges.
+    #[test]
+    fn a_record_reclassifies_bit_for_bit_like_the_frames_it_came_from() {
+        let frames = frames();
+        let record = OrderRecord::from_frames(&frames, 1.2, 4).unwrap();
+        let stored = decode(&encode(&record)).unwrap();
+        assert_eq!(stored, record);
+        let mut rules: Vec<Order> = READINGS.iter().map(|r| reading(r).unwrap()).collect();
+        for w in [0.005, 0.02, 0.045, 0.07] {
+            for scheme in Scheme::ALL {
+                rules.push(Order {
+                    window: w,
+                    scheme,
+                    ..reading("coordination").unwrap()
+                });
+            }
+        }
+        let mut hexagonal_seen = false;
+        for rule in &rules {
+            assert_eq!(stored.largest_error(rule), 0.0, "{rule:?}");
+            let (hex, sq) = stored.fractions(rule);
+            let (fh, fs) = fractions_of_frames(&frames, rule, 4).unwrap();
+            assert_eq!(hex, fh, "{rule:?}");
+            assert_eq!(sq, fs, "{rule:?}");
+            hexagonal_seen |= hex.mean > 0.1 && sq.mean > 0.1;
+        }
+        assert!(hexagonal_seen, "the frames exercise both ordered classes");
+    }
+
+    /// A window that is not a multiple of the cell width has a bound, and the bound holds.
+    #[test]
+    fn a_rule_between_cell_edges_gets_a_bound_that_holds() {
+        let frames = frames();
+        let record = OrderRecord::from_frames(&frames, 1.2, 4).unwrap();
+        let rule = Order {
+            window: 0.03001,
+            ..reading("q6-value").unwrap()
+        };
+        let bound = record.largest_error(&rule);
+        assert!(bound > 0.0);
+        let (hex, _) = record.fractions(&rule);
+        let (exact, _) = fractions_of_frames(&frames, &rule, 4).unwrap();
+        assert!((hex.mean - exact.mean).abs() <= bound, "{bound}");
+    }
+
+    #[test]
+    fn another_cutoff_is_refused_with_the_records_own() {
+        let record = OrderRecord::from_frames(&frames()[..2], 1.2, 1).unwrap();
+        let rule = Order {
+            cutoff: 1.3,
+            ..Order::default()
+        };
+        let why = record.refuses(&rule).unwrap();
+        assert!(why.contains("1.2") && why.contains("1.3"), "{why}");
+    }
+}
