@@ -13,7 +13,7 @@
 //! record so far). For any other rule, [`OrderRecord::largest_error`] bounds what the
 //! quantisation can change.
 
-use crate::analysis::order::{classify, Bonds, OrderAnalysis, OrderClass};
+use crate::analysis::order::{classify, Bonds, DiskOrder, OrderAnalysis, OrderClass};
 use crate::config::{Order, Scheme};
 use crate::protocol::run::Estimate;
 use crate::Vec2;
@@ -75,59 +75,75 @@ impl OrderRecord {
         cutoff: f64,
         samples_per_cycle: usize,
     ) -> Result<OrderRecord, String> {
-        let disks = frames.first().map_or(0, |f| f.1.len());
         let rule = Order {
             cutoff,
             ..Order::default()
         };
-        let mut record = OrderRecord {
-            cutoff,
-            disks,
-            samples_per_cycle,
-            steps: Vec::with_capacity(frames.len()),
-            cells: Vec::with_capacity(frames.len() * disks),
-            bonds: Vec::with_capacity(frames.len() * disks),
-            sums: vec![DiskSums::default(); disks],
-            edges: Vec::new(),
-        };
-        let mut edges = std::collections::BTreeMap::<u32, u64>::new();
         let mut analysis = OrderAnalysis::default();
+        let mut record = OrderRecord::new(cutoff, samples_per_cycle);
         for (step, positions) in frames {
-            if positions.len() != disks {
+            record.push(*step, &analysis.analyze(positions, &rule))?;
+        }
+        Ok(record)
+    }
+
+    /// An empty record, to [`push`](Self::push) samples into.
+    pub fn new(cutoff: f64, samples_per_cycle: usize) -> OrderRecord {
+        OrderRecord {
+            cutoff,
+            disks: 0,
+            samples_per_cycle,
+            steps: Vec::new(),
+            cells: Vec::new(),
+            bonds: Vec::new(),
+            sums: Vec::new(),
+            edges: Vec::new(),
+        }
+    }
+
+    /// Add the sample at `step`: the bond order of every disk (computed with the record's
+    /// cutoff), the same disks at every sample.
+    pub fn push(&mut self, step: u64, orders: &[DiskOrder]) -> Result<(), String> {
+        if self.steps.is_empty() {
+            self.disks = orders.len();
+            self.sums = vec![DiskSums::default(); orders.len()];
+        } else if orders.len() != self.disks {
+            return Err(format!(
+                "the sample of step {step} has {} disks, the first {}",
+                orders.len(),
+                self.disks
+            ));
+        }
+        self.steps.push(step);
+        for (i, o) in orders.iter().enumerate() {
+            if o.neighbors >= SYMMETRY_BIT as usize {
                 return Err(format!(
-                    "the frame of step {step} has {} disks, the first {disks}",
-                    positions.len()
+                    "disk {i} has {} neighbours at step {step}: a record holds fewer than {}",
+                    o.neighbors, SYMMETRY_BIT
                 ));
             }
-            record.steps.push(*step);
-            for (i, o) in analysis.analyze(positions, &rule).iter().enumerate() {
-                if o.neighbors >= SYMMETRY_BIT as usize {
-                    return Err(format!(
-                        "disk {i} has {} neighbours at step {step}: a record holds fewer than {}",
-                        o.neighbors, SYMMETRY_BIT
-                    ));
+            let scaled = o.q6 / Q6_QUANTUM;
+            if (scaled - scaled.round()).abs() * Q6_QUANTUM < EDGE_TOLERANCE {
+                let edge = scaled.round() as u32;
+                match self.edges.binary_search_by_key(&edge, |e| e.0) {
+                    Ok(k) => self.edges[k].1 += 1,
+                    Err(k) => self.edges.insert(k, (edge, 1)),
                 }
-                let scaled = o.q6 / Q6_QUANTUM;
-                let cell = scaled.floor();
-                if (scaled - scaled.round()).abs() * Q6_QUANTUM < EDGE_TOLERANCE {
-                    *edges.entry(scaled.round() as u32).or_default() += 1;
-                }
-                record.cells.push(cell as u16);
-                record.bonds.push(
-                    o.neighbors as u8
-                        | if o.hexagonal_symmetry {
-                            SYMMETRY_BIT
-                        } else {
-                            0
-                        },
-                );
-                let bin = o.neighbors.min(LAST_BIN);
-                record.sums[i].samples[bin] += 1;
-                record.sums[i].q6[bin] += o.q6;
             }
+            self.cells.push(scaled.floor() as u16);
+            self.bonds.push(
+                o.neighbors as u8
+                    | if o.hexagonal_symmetry {
+                        SYMMETRY_BIT
+                    } else {
+                        0
+                    },
+            );
+            let bin = o.neighbors.min(LAST_BIN);
+            self.sums[i].samples[bin] += 1;
+            self.sums[i].q6[bin] += o.q6;
         }
-        record.edges = edges.into_iter().collect();
-        Ok(record)
+        Ok(())
     }
 
     pub fn samples(&self) -> usize {

@@ -324,3 +324,82 @@ pub fn crystallite(shells: i32, noise: f64, rng: &mut ChaCha8Rng) -> Vec<Vec2> {
     }
     positions
 }
+
+/// A periodic polycrystal of touching hexagonal grains: `grains` centres placed uniformly in
+/// a square box of side `side`, each grain the triangular lattice (spacing σ) at a random
+/// orientation and offset inside its Voronoi cell (minimum image), and a disk closer than
+/// 0.9σ to one already kept removed (the grain boundaries). Returns the packing and the grain
+/// of every disk. The grain boundaries of the paper's wet snapshots at P = 95 are what it
+/// stands for.
+pub fn polycrystal(
+    side: f64,
+    grains: usize,
+    rng: &mut ChaCha8Rng,
+) -> (PeriodicPacking, Vec<usize>) {
+    let size = Vec2::new(side, side);
+    let box_of = PeriodicPacking {
+        positions: Vec::new(),
+        diameters: Vec::new(),
+        size,
+    };
+    let centres: Vec<Vec2> = (0..grains)
+        .map(|_| Vec2::new(rng.gen::<f64>() * side, rng.gen::<f64>() * side))
+        .collect();
+    let nearest = |p: Vec2| {
+        (0..grains)
+            .min_by(|&a, &b| {
+                let da = box_of.separation(centres[a], p).norm();
+                let db = box_of.separation(centres[b], p).norm();
+                da.total_cmp(&db)
+            })
+            .expect("at least one grain")
+    };
+    let (mut positions, mut grain_of) = (Vec::new(), Vec::new());
+    let reach = (side / 2.0 / (3f64.sqrt() / 2.0)).ceil() as i32 + 2;
+    for (g, &c) in centres.iter().enumerate() {
+        let angle: f64 = rng.gen::<f64>() * PI / 3.0;
+        let (s, co) = angle.sin_cos();
+        let offset = Vec2::new(rng.gen::<f64>(), rng.gen::<f64>());
+        for a in -2 * reach..=2 * reach {
+            for b in -reach..=reach {
+                let local =
+                    Vec2::new(a as f64 + 0.5 * b as f64, b as f64 * 3f64.sqrt() / 2.0) + offset;
+                let rotated = Vec2::new(co * local.x - s * local.y, s * local.x + co * local.y);
+                if rotated.x.abs() >= side / 2.0 || rotated.y.abs() >= side / 2.0 {
+                    continue;
+                }
+                let p = c + rotated;
+                if nearest(p) != g {
+                    continue;
+                }
+                let wrapped = Vec2::new(p.x.rem_euclid(side), p.y.rem_euclid(side));
+                let clear = positions
+                    .iter()
+                    .all(|&q| box_of.separation(q, wrapped).norm() >= 0.9);
+                if clear {
+                    positions.push(wrapped);
+                    grain_of.push(g);
+                }
+            }
+        }
+    }
+    let packing = PeriodicPacking {
+        diameters: vec![1.0; positions.len()],
+        positions,
+        size,
+    };
+    (packing, grain_of)
+}
+
+/// The same packing with every disk displaced by independent Gaussian noise of standard
+/// deviation `noise` per coordinate (one "instant" of disks vibrating about fixed sites).
+pub fn jittered(packing: &PeriodicPacking, noise: f64, rng: &mut ChaCha8Rng) -> PeriodicPacking {
+    PeriodicPacking {
+        positions: packing
+            .positions
+            .iter()
+            .map(|&p| p + Vec2::new(noise * normal(rng), noise * normal(rng)))
+            .collect(),
+        ..packing.clone()
+    }
+}

@@ -67,6 +67,7 @@ pub const CASE_FILES: &[(&str, &str)] = case_files!(
     "14-readings",
     "15-normal-modes",
     "16-chung-ooi",
+    "17-classification",
 );
 
 impl CaseSpec {

@@ -29,6 +29,15 @@ fn case_13_classifier() {
 }
 
 #[test]
+fn case_17_classification() {
+    let report = cases::classification();
+    for note in &report.notes {
+        println!("{note}\n");
+    }
+    report.assert_passed();
+}
+
+#[test]
 fn case_09_integrator() {
     cases::integrator().assert_passed();
 }

@@ -43,6 +43,7 @@ pub fn oblique_wall() -> CaseReport {
 }
 
 pub mod capillary;
+pub mod classification;
 pub mod classifier;
 pub mod friction;
 pub mod golden;
@@ -136,6 +137,13 @@ pub fn chung_ooi() -> CaseReport {
     r
 }
 
+/// Case 17: the default reading of the classification, among the named readings.
+pub fn classification() -> CaseReport {
+    let mut r = CaseReport::new("17-classification");
+    classification::run(&mut r);
+    r
+}
+
 /// Every case, in the order of the report.
 pub fn all() -> Vec<fn() -> CaseReport> {
     vec![
@@ -155,5 +163,6 @@ pub fn all() -> Vec<fn() -> CaseReport> {
         readings,
         normal_modes,
         chung_ooi,
+        classification,
     ]
 }
