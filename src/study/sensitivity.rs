@@ -34,6 +34,23 @@ impl Classifier {
         }
     }
 
+    /// The named reading this classifier is, if it is one (`analysis::order::READINGS`).
+    pub fn reading(&self) -> Option<&'static str> {
+        crate::analysis::order::READINGS.into_iter().find(|name| {
+            crate::analysis::order::reading(name)
+                .is_ok_and(|rule| self.same(&Classifier::from_order(&rule)))
+        })
+    }
+
+    /// The rule in words for a table row: the reading's name first where it is one.
+    pub fn label(&self) -> String {
+        let rule = format!("{}, {}", self.width(), self.neighbours());
+        match self.reading() {
+            Some(name) => format!("{name} ({rule})"),
+            None => rule,
+        }
+    }
+
     /// The window in words: `±0.03`, or `–` for the nearest reading (which has none).
     pub fn width(&self) -> String {
         if self.scheme == Scheme::Nearest {
@@ -488,10 +505,9 @@ pub fn states(points: &[PointFractions], classifiers: &[Classifier]) -> (String,
             let sq_block = block(|p, k| p.f_sq_se[k]);
             let _ = writeln!(
                 md,
-                "| {sweep} | {state} | {} | {}, {} | {:.3} ± {} ({}) | {:.3} ± {} ({}) |",
+                "| {sweep} | {state} | {} | {} | {:.3} ± {} ({}) | {:.3} ± {} ({}) |",
                 runs.len(),
-                c.width(),
-                c.neighbours(),
+                c.label(),
                 mean(&hex),
                 fmt(sample_sd(&hex)),
                 fmt(hex_block),

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Order records for committed paper-fidelity points that were run before points kept them.
+#
+#   scripts/paper-records.sh [--jobs J] SWEEP...      # SWEEP: a name in validation/paper/
+#
+# Each sweep is rerun at this revision into a scratch folder ($SCRATCH/SWEEP, default
+# target/records/SWEEP; finished points there are kept, interrupted ones continue), each
+# point's checksum is compared with the committed results.csv, and only where they agree (the
+# same trajectory, bit for bit) is the point's order-record.bin copied into
+# reports/paper/paper/SWEEP/points/POINT/, with its small files where the committed folder
+# lacks them. A point whose checksum differs is reported and left without a record.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc)
+if [ "${1:-}" = "--jobs" ]; then jobs=$2; shift 2; fi
+[ $# -gt 0 ] || { sed -n 2,12p "$0"; exit 2; }
+if [ -z "${SWIRL:-}" ]; then
+    cargo build --release --quiet || exit 1
+    SWIRL=target/release/swirl
+fi
+scratch=${SCRATCH:-target/records}
+status=0
+for name in "$@"; do
+    committed=reports/paper/paper/$name
+    [ -f "$committed/results.csv" ] || { echo "$committed/results.csv: no committed results"; status=1; continue; }
+    "$SWIRL" sweep "validation/paper/$name.toml" --fidelity paper --jobs "$jobs" \
+        --checkpoint-every 10 --out "$scratch/$name" || { status=1; continue; }
+    tail -n +2 "$committed/results.csv" | while IFS=, read -r _ point rest; do
+        sum=${rest##*,}
+        new=$scratch/$name/points/$point
+        got=$(sed -n 's/.*"checksum": "\([0-9a-f]*\)".*/\1/p' "$new/summary.json" 2>/dev/null)
+        if [ "$got" != "$sum" ]; then
+            echo "$name/$point: checksum ${got:-missing} differs from the committed $sum; no record"
+            continue
+        fi
+        mkdir -p "$committed/points/$point"
+        cp "$new/order-record.bin" "$committed/points/$point/"
+        for f in summary.json config.toml timeseries.csv; do
+            [ -e "$committed/points/$point/$f" ] || cp "$new/$f" "$committed/points/$point/"
+        done
+        echo "$name/$point: checksum agrees; record $(stat -c %s "$new/order-record.bin") bytes"
+    done
+done
+exit $status
