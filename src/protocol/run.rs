@@ -189,7 +189,7 @@ pub struct RunProgress {
     pub sample_index: u64,
     pub block_hex: Vec<f64>,
     pub block_sq: Vec<f64>,
-    /// Wall time spent so far, over every session of the run.
+    /// Wall time spent so far, over every leg of the run (each start or continuation).
     pub elapsed_seconds: f64,
 }
 
