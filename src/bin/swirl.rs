@@ -385,6 +385,14 @@ struct AnalyzeArgs {
     /// out to the farthest disk (`cluster`: a cluster's core against its surface).
     #[arg(long, value_enum, default_value_t = RadialCentre::Container, requires = "radial")]
     about: RadialCentre,
+    /// Classify by a named reading of the paper's text (coordination, q6-value, nearest,
+    /// two-stage; docs/MODEL.md) instead of the configured rule.
+    #[arg(long, value_name = "READING")]
+    reading: Option<String>,
+    /// Print the connected clusters of hexagonal and of square disks (two disks of a class
+    /// joined when closer than the cutoff) instead of the per-disk rows.
+    #[arg(long, conflicts_with = "radial")]
+    clusters: bool,
 }
 
 /// Where `swirl analyze --radial` measures from.
@@ -602,6 +610,17 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
     let config = Config::default()
         .with_overrides(&args.set)
         .map_err(|e| e.to_string())?;
+    let mut config = config;
+    if let Some(name) = &args.reading {
+        if name == "time-averaged" {
+            return Err(
+                "the time-averaged reading needs a run's order record, not one \
+                        snapshot: swirl sensitivity DIR --readings time-averaged"
+                    .into(),
+            );
+        }
+        config.order = swirl::analysis::order::reading(name)?;
+    }
     let snapshot = read_snapshot(&args.file)?;
     let orders = OrderAnalysis::default().analyze(&snapshot.positions, &config.order);
     let f = swirl::analysis::order::fractions(&orders);
@@ -642,6 +661,39 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
     let q6 = |o: &swirl::analysis::order::DiskOrder| (o.neighbors > 0).then_some(o.q6);
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
+    let clusters = |class| {
+        swirl::analysis::clusters::cluster_sizes(
+            &snapshot.positions,
+            &orders,
+            class,
+            config.order.cutoff,
+        )
+    };
+    if args.clusters {
+        let (hex, sq) = (clusters(Hexagonal), clusters(Square));
+        let text = if args.json {
+            serde_json::to_string_pretty(&serde_json::json!({
+                "disks": n, "rule": rule, "f_hex": f.hexagonal, "f_sq": f.square,
+                "hexagonal_clusters": hex, "square_clusters": sq,
+            }))
+            .expect("sizes serialise")
+        } else {
+            let list = |v: &[usize]| v.iter().map(usize::to_string).collect::<Vec<_>>().join(" ");
+            format!(
+                "# {n} disks, {rule}\nclass,disks,clusters,largest,sizes\nhexagonal,{},{},{},{}\n\
+                 square,{},{},{},{}",
+                count(Hexagonal),
+                hex.len(),
+                hex.first().copied().unwrap_or(0),
+                list(&hex),
+                count(Square),
+                sq.len(),
+                sq.first().copied().unwrap_or(0),
+                list(&sq)
+            )
+        };
+        return writeln!(out, "{text}").map_err(|e| format!("stdout: {e}"));
+    }
     let result = if args.json {
         let rows: Vec<serde_json::Value> = orders
             .iter()
