@@ -556,9 +556,14 @@ pub fn run(report: &mut CaseReport) {
         .take(4)
         .map(|(r, n)| format!("{} ({n})", r.as_ref().map_or("none".to_string(), describe)))
         .collect();
+    let what = picked
+        .as_ref()
+        .map_or("admit no rule either".to_string(), |p| {
+            format!("pick {}", describe(p))
+        });
     report.notes.push(format!(
-        "**Stability**: of {resamples} bootstrap resamples of the references' units, {same} pick \
-         the same rule; the others pick {}.",
+        "**Stability**: of {resamples} bootstrap resamples of the references' units, {same} \
+         {what}; the others pick {}.",
         if others.is_empty() {
             "nothing else".to_string()
         } else {
