@@ -165,6 +165,11 @@ struct SweepArgs {
     /// finished points and checkpoints taken off), and write nothing.
     #[arg(long, conflicts_with = "slurm")]
     estimate: bool,
+    /// Run nothing: keep the finished points and reclassify them under this configuration's
+    /// `[order]` from their order records or frames; refused, naming them, if any point
+    /// would have to run.
+    #[arg(long, conflicts_with_all = ["slurm", "estimate"])]
+    reclassify: bool,
     /// Do not run: write DIR/sweep.sbatch, a Slurm job array of TASKS shards of this sweep.
     #[arg(long, value_name = "TASKS", value_parser = clap::value_parser!(u64).range(1..))]
     slurm: Option<u64>,

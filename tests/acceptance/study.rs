@@ -314,12 +314,29 @@ fn order_records_read_every_reading_like_the_frames() {
     // Another cutoff needs the frames.
     let err = failed(&swirl(&["sensitivity", d, "--cutoffs", "1.3"]));
     assert!(err.contains("cutoff"), "{err}");
-    // A sweep with another reading is reclassified from the records, not rerun.
+    // A sweep with another reading is reclassified from the records, not rerun; --reclassify
+    // refuses what would have to run (another cutoff, which the records cannot give).
+    let err = failed(&swirl(&[
+        "sweep",
+        TINY,
+        "--fidelity",
+        "quick",
+        "--reclassify",
+        "--set",
+        "order.cutoff=1.3",
+        "--out",
+        d,
+    ]));
+    assert!(
+        err.contains("6 point(s)") && err.contains("A=2_seed=1"),
+        "{err}"
+    );
     let out = swirl(&[
         "sweep",
         TINY,
         "--fidelity",
         "quick",
+        "--reclassify",
         "--set",
         "order.scheme=nearest",
         "--out",

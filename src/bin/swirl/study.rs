@@ -89,7 +89,27 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
         println!("{estimate}");
         return Ok(());
     }
-    eprintln!("{estimate}");
+    if args.reclassify {
+        let to_run: Vec<&str> = chosen
+            .iter()
+            .filter(|&&i| {
+                let dir = args.out.join("points").join(&plan.points[i].name);
+                remaining_share(&configs[i], &dir) > 0.0
+            })
+            .map(|&i| plan.points[i].name.as_str())
+            .collect();
+        if !to_run.is_empty() {
+            return Err(format!(
+                "--reclassify runs nothing, but {} point(s) have no finished run that this \
+                 [order] can be read from (no summary of the same dynamics, or no frames or \
+                 order record that reads it exactly): {}; drop --reclassify to run them",
+                to_run.len(),
+                to_run.join(", ")
+            ));
+        }
+    } else {
+        eprintln!("{estimate}");
+    }
 
     let io_err = |e: std::io::Error| format!("{}: {e}", args.out.display());
     fs::create_dir_all(&args.out).map_err(io_err)?;
