@@ -59,8 +59,28 @@ impl Check {
     }
 }
 
+impl Check {
+    /// A yes/no property (`CaseReport::check_true`), not a measurement.
+    pub fn is_property(&self) -> bool {
+        self.tolerance_name == "exact" && self.reference == 1.0 && self.tolerance == 0.0
+    }
+}
+
 impl std::fmt::Display for Check {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.is_property() {
+            let holds = if self.passed() {
+                "holds"
+            } else {
+                "does not hold"
+            };
+            return write!(
+                f,
+                "{}: {holds} — {}",
+                self.quantity,
+                if self.passed() { "pass" } else { "FAIL" }
+            );
+        }
         write!(
             f,
             "{}: measured {:.10e}, reference {:.10e}, error {:.3e}, tolerance {:.3e} ({:?}, `{}`) — {}",
@@ -173,6 +193,35 @@ impl CaseReport {
             failed.len(),
             self.checks.len(),
             failed.join("\n")
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A yes/no property reads as one, in the message and in the report's row, not as a
+    /// measurement of 0 against 1.
+    #[test]
+    fn a_property_reads_as_holds_or_not() {
+        let check = |holds: bool| Check {
+            quantity: "the golden checksum is unchanged".into(),
+            reference: 1.0,
+            measured: f64::from(u8::from(holds)),
+            tolerance_name: "exact".into(),
+            tolerance: 0.0,
+            kind: ToleranceKind::Absolute,
+        };
+        assert_eq!(
+            check(false).to_string(),
+            "the golden checksum is unchanged: does not hold — FAIL"
+        );
+        assert!(check(true).to_string().ends_with("holds — pass"));
+        let row = report::row(&check(false));
+        assert!(
+            row.contains("does not hold") && !row.contains("e0"),
+            "{row}"
         );
     }
 }

@@ -27,7 +27,18 @@ fn number(x: f64) -> String {
     }
 }
 
-fn row(check: &Check) -> String {
+pub(crate) fn row(check: &Check) -> String {
+    if check.is_property() {
+        let (holds, verdict) = if check.passed() {
+            ("holds", "pass")
+        } else {
+            ("does not hold", "**FAIL**")
+        };
+        return format!(
+            "| {} | yes | {holds} | | a property, no tolerance | {verdict} |",
+            check.quantity.replace('|', "/")
+        );
+    }
     let kind = match check.kind {
         super::spec::ToleranceKind::Absolute => "±",
         super::spec::ToleranceKind::Relative => "± rel",
