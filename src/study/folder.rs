@@ -330,7 +330,13 @@ pub fn measure_folders(
         cutoffs.dedup();
         for row in rows {
             let point_dir = dir.join("points").join(&row.point);
-            let config = point_config(&point_dir)?;
+            let config = match point_config(&point_dir) {
+                Ok(config) => config,
+                Err(why) => {
+                    skipped.push(format!("skipping {}: {why}", point_dir.display()));
+                    continue;
+                }
+            };
             let records = match crate::study::point::order_records(&point_dir, &config, &cutoffs) {
                 Ok(records) => records,
                 Err(why) => {

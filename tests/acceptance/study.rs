@@ -34,6 +34,20 @@ fn failed(o: &Output) -> String {
     err
 }
 
+/// A copy of a folder tree.
+fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), &target).unwrap();
+        }
+    }
+}
+
 fn local_sweep(name: &str) -> PathBuf {
     let dir = scratch(name);
     let d = dir.to_str().unwrap();
@@ -314,6 +328,18 @@ fn order_records_read_every_reading_like_the_frames() {
     // Another cutoff needs the frames.
     let err = failed(&swirl(&["sensitivity", d, "--cutoffs", "1.3"]));
     assert!(err.contains("cutoff"), "{err}");
+    // A point whose folder is not here (a committed sweep of which only some points are) is
+    // skipped with its name, the others read.
+    let gone = scratch("records-partial");
+    copy_dir(&dir, &gone);
+    std::fs::remove_dir_all(gone.join("points").join("A=2_seed=1")).unwrap();
+    let out = swirl(&["sensitivity", gone.to_str().unwrap(), "--readings", "all"]);
+    let log = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{log}");
+    assert!(
+        log.contains("skipping") && log.contains("A=2_seed=1"),
+        "{log}"
+    );
     // A sweep with another reading is reclassified from the records, not rerun; --reclassify
     // refuses what would have to run (another cutoff, which the records cannot give).
     let err = failed(&swirl(&[
