@@ -375,6 +375,15 @@ impl Default for Protocol {
 /// recognised, then the most of a crystallite read as hexagonal); docs/MODEL.md.
 impl Default for Order {
     fn default() -> Self {
+        Order::coordination()
+    }
+}
+
+impl Order {
+    /// The coordination reading of the paper's Table II (`analysis::order::reading`): windows
+    /// ±0.03 around the hexagonal and square values, a hexagonal disk with at least 6
+    /// neighbours, a square one with exactly 4, neighbours within 1.2 σ, at least 3.
+    pub fn coordination() -> Order {
         Order {
             cutoff: 1.2,
             hexagonal_q6: 0.7408,

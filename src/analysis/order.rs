@@ -187,16 +187,7 @@ pub const READINGS: [&str; 5] = [
 
 /// The rule of a named reading.
 pub fn reading(name: &str) -> Result<Order, String> {
-    let coordination = Order {
-        cutoff: 1.2,
-        hexagonal_q6: 0.7408,
-        square_q6: 0.5863,
-        window: 0.03,
-        min_neighbors: 3,
-        hexagonal_min_neighbors: 6,
-        square_exactly_four: true,
-        scheme: Scheme::Windows,
-    };
+    let coordination = Order::coordination();
     let q6_value = Order {
         hexagonal_min_neighbors: 3,
         square_exactly_four: false,

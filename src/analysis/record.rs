@@ -225,18 +225,9 @@ impl OrderRecord {
         let per_cycle = self.samples_per_cycle.max(1);
         let blocks = self.samples().div_ceil(per_cycle);
         let (mut hex, mut sq) = (vec![0.0; blocks], vec![0.0; blocks]);
-        let n = self.disks.max(1) as f64;
-        for k in 0..self.samples() {
-            let (mut h, mut s) = (0usize, 0usize);
-            for i in 0..self.disks {
-                match classify(self.disk(k, i), rule) {
-                    OrderClass::Hexagonal => h += 1,
-                    OrderClass::Square => s += 1,
-                    OrderClass::Disordered => {}
-                }
-            }
-            hex[k / per_cycle] += (h as f64 / n) / per_cycle as f64;
-            sq[k / per_cycle] += (s as f64 / n) / per_cycle as f64;
+        for (k, (h, s)) in self.sample_fractions(rule).into_iter().enumerate() {
+            hex[k / per_cycle] += h / per_cycle as f64;
+            sq[k / per_cycle] += s / per_cycle as f64;
         }
         (Estimate::from_blocks(&hex), Estimate::from_blocks(&sq))
     }
