@@ -145,18 +145,68 @@ pub fn shortfall(references: &[Reference], table: &Table, k: usize) -> (f64, Str
     worst
 }
 
-/// Whether rule `k` meets criteria 1 and 2, on the units chosen by `pick_units` (all units,
-/// or a bootstrap resample: `[ref] -> unit indices`).
-fn admissible(references: &[Reference], table: &Table, k: usize, units: &[Vec<usize>]) -> bool {
+/// A criterion of this family: the margin in standard errors, the references it leaves out
+/// of criteria 1 and 2, and the candidates it chooses among.
+pub struct Criterion {
+    pub margin: f64,
+    pub left_out: Vec<usize>,
+    pub candidates: Vec<usize>,
+}
+
+impl Criterion {
+    /// Case 17's: two standard errors, every reference, every candidate.
+    pub fn stated(table: &Table) -> Criterion {
+        Criterion {
+            margin: 2.0,
+            left_out: Vec::new(),
+            candidates: (0..table.rules.len()).collect(),
+        }
+    }
+
+    /// Case 13's criterion on these references: no margin, without the dense fluid and the
+    /// polycrystal, among the windows rules (its 56 candidates).
+    pub fn case_13(references: &[Reference], table: &Table) -> Criterion {
+        Criterion {
+            margin: 0.0,
+            left_out: references
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.name.contains("0.65") || r.name.contains("polycrystal"))
+                .map(|(j, _)| j)
+                .collect(),
+            candidates: (0..table.rules.len())
+                .filter(|&k| table.rules[k].scheme == Scheme::Windows)
+                .collect(),
+        }
+    }
+}
+
+/// Whether rule `k` meets criteria 1 and 2 of `criterion`, on the units chosen by `units`
+/// (all units, or a bootstrap resample: `[ref] -> unit indices`).
+fn admissible_by(
+    criterion: &Criterion,
+    references: &[Reference],
+    table: &Table,
+    k: usize,
+    units: &[Vec<usize>],
+) -> bool {
     references.iter().enumerate().all(|(j, r)| {
+        if criterion.left_out.contains(&j) {
+            return true;
+        }
         let v: Vec<f64> = units[j].iter().map(|&u| table.values[k][j][u]).collect();
         let (m, se) = mean_and_error(&v);
         match r.role {
-            Role::Amorphous => m + 2.0 * se <= 0.05,
-            Role::Crystalline(_) => m - 2.0 * se >= 0.95,
+            Role::Amorphous => m + criterion.margin * se <= 0.05,
+            Role::Crystalline(_) => m - criterion.margin * se >= 0.95,
             _ => true,
         }
     })
+}
+
+/// Whether rule `k` meets case 17's criteria 1 and 2 on `units`.
+fn admissible(references: &[Reference], table: &Table, k: usize, units: &[Vec<usize>]) -> bool {
+    admissible_by(&Criterion::stated(table), references, table, k, units)
 }
 
 fn key_mean(
@@ -190,10 +240,18 @@ fn width(rule: &Order) -> f64 {
     }
 }
 
-/// The index of the rule the criterion picks on `units`, if any is admissible.
-fn pick_on(references: &[Reference], table: &Table, units: &[Vec<usize>]) -> Option<usize> {
-    (0..table.rules.len())
-        .filter(|&k| admissible(references, table, k, units))
+/// The index of the rule `criterion` picks on `units`, if any is admissible.
+fn pick_on(
+    criterion: &Criterion,
+    references: &[Reference],
+    table: &Table,
+    units: &[Vec<usize>],
+) -> Option<usize> {
+    criterion
+        .candidates
+        .iter()
+        .copied()
+        .filter(|&k| admissible_by(criterion, references, table, k, units))
         .max_by(|&a, &b| {
             let key = |k: usize| {
                 let rule = &table.rules[k];
@@ -226,13 +284,14 @@ fn all_units(references: &[Reference]) -> Vec<Vec<usize>> {
 }
 
 /// The rule the criterion picks.
-pub fn pick(references: &[Reference], table: &Table) -> Option<Order> {
-    pick_on(references, table, &all_units(references)).map(|k| table.rules[k].clone())
+pub fn pick(criterion: &Criterion, references: &[Reference], table: &Table) -> Option<Order> {
+    pick_on(criterion, references, table, &all_units(references)).map(|k| table.rules[k].clone())
 }
 
 /// How often the criterion picks each rule over `resamples` bootstrap resamples of every
 /// reference's units: `(rule, times)`, most often first.
 pub fn stability(
+    criterion: &Criterion,
     references: &[Reference],
     table: &Table,
     resamples: usize,
@@ -247,7 +306,7 @@ pub fn stability(
                 (0..n).map(|_| rng.gen_range(0..n)).collect()
             })
             .collect();
-        let picked = pick_on(references, table, &units);
+        let picked = pick_on(criterion, references, table, &units);
         match counts.iter_mut().find(|c| c.0 == picked) {
             Some(c) => c.1 += 1,
             None => counts.push((picked, 1)),
@@ -491,7 +550,8 @@ pub fn run(report: &mut CaseReport) {
     let refs = references();
     let rules = candidates();
     let table_all = Table::new(&refs, rules);
-    let picked = pick(&refs, &table_all);
+    let stated = Criterion::stated(&table_all);
+    let picked = pick(&stated, &refs, &table_all);
     let default = Order::default();
     // The default follows the criterion: the rule it picks, or, where it admits none, the
     // default it did not replace (case 13's pick, which case 13 checks).
@@ -545,7 +605,7 @@ pub fn run(report: &mut CaseReport) {
          where it is; the six closest candidates, then the named readings):\n\n{lines}"
     ));
     let resamples = 200;
-    let stable = stability(&refs, &table_all, resamples);
+    let stable = stability(&stated, &refs, &table_all, resamples);
     let same = stable
         .iter()
         .find(|(r, _)| *r == picked)
@@ -569,6 +629,22 @@ pub fn run(report: &mut CaseReport) {
         } else {
             others.join(", ")
         }
+    ));
+    // Case 13's criterion (no margin, without the two references added here, among its 56
+    // windows rules) under the same resampling: how often it picks its own rule.
+    let old = Criterion::case_13(&refs, &table_all);
+    let old_pick = pick(&old, &refs, &table_all);
+    let old_stable = stability(&old, &refs, &table_all, resamples);
+    let summary: Vec<String> = old_stable
+        .iter()
+        .map(|(r, n)| format!("{} ({n})", r.as_ref().map_or("none".to_string(), describe)))
+        .collect();
+    report.notes.push(format!(
+        "**Case 13's criterion on these references** (no margin, without the dense fluid and \
+         the polycrystal, among its 56 windows rules) picks {}; over the same {resamples} \
+         resamples it picks {}.",
+        old_pick.as_ref().map_or("none".to_string(), describe),
+        summary.join(", ")
     ));
     let mut rows: Vec<(usize, String)> = Vec::new();
     for name in READINGS {
