@@ -347,6 +347,9 @@ struct RunArgs {
     cycles: Option<u64>,
     /// Start from the disks of an (extended) XYZ file instead of a random placement:
     /// positions, and velocities and spins where the file has them. N is taken from the file.
+    /// A snapshot holds no contact history: the tangential springs start at zero and the
+    /// capillary bridges exist only where disks touch, so a wet pile loses its bridges across
+    /// gaps. To continue a run exactly, use --resume with its checkpoint.
     #[arg(long, value_name = "SNAPSHOT.xyz")]
     init: Option<PathBuf>,
     /// Output directory (created if needed).
@@ -536,7 +539,18 @@ fn run(args: RunArgs) -> Result<(), String> {
         }
         let config = effective_config(&args.config, &extra)?;
         let progress = match (snapshot, &args.init) {
-            (Some(s), Some(path)) => snapshot_start(&config, s, path)?,
+            (Some(s), Some(path)) => {
+                if config.capillary.wet {
+                    eprintln!(
+                        "warning: {} starts a wet run without its bridges: a snapshot keeps \
+                         positions, velocities and spins, not the tangential springs or the \
+                         bridges across gaps, which are lost; to continue a run exactly use \
+                         swirl run --resume DIR",
+                        path.display()
+                    );
+                }
+                snapshot_start(&config, s, path)?
+            }
             _ => random_start(&config)?,
         };
         (progress, args.out.clone())

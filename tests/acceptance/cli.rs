@@ -61,6 +61,49 @@ fn run_writes_summary_series_snapshots_and_config() {
         again.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !err.contains("without its bridges"),
+        "a dry start warns of nothing: {err}"
+    );
+    // A wet start from a snapshot says what it loses and how to continue exactly.
+    let wet = swirl(&[
+        "run",
+        "--config",
+        out.join("config.toml").to_str().unwrap(),
+        "--set",
+        "wet=true",
+        "--init",
+        out.join("snapshot-cycle-0002.xyz").to_str().unwrap(),
+        "--cycles",
+        "1",
+        "--out",
+        scratch("again-wet").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&wet.stderr);
+    assert!(wet.status.success(), "{err}");
+    assert!(
+        err.contains("without its bridges") && err.contains("--resume"),
+        "{err}"
+    );
+    // The clusters of the snapshot: one line per class after the header.
+    let clusters = swirl(&[
+        "analyze",
+        "--clusters",
+        "--reading",
+        "q6-value",
+        out.join("snapshot-cycle-0002.xyz").to_str().unwrap(),
+    ]);
+    assert!(clusters.status.success());
+    let text = String::from_utf8_lossy(&clusters.stdout);
+    assert!(
+        text.contains("class,disks,clusters,largest,sizes"),
+        "{text}"
+    );
+    assert!(
+        text.contains("\nhexagonal,") && text.contains("\nsquare,"),
+        "{text}"
+    );
     let analyzed = swirl(&[
         "analyze",
         out.join("snapshot-cycle-0002.xyz").to_str().unwrap(),
