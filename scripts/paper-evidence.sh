@@ -18,8 +18,8 @@
 # its estimate before it starts. The points' small files (summary, checkpoint, snapshots) are
 # committed, so a fresh checkout keeps what is finished; the first four sweeps (dry-maximum,
 # wet-maximum, wet-readings, wet-snapshots) ran before that and would run again in full.
-# A sweep's rule tables (its rules/ folder) are rewritten only where every point's frames
-# are here; the frames are not committed.
+# A sweep's rule tables (its rules/ and readings/ folders) are rewritten only where every
+# point's frames or order record are here; the frames are not committed, the records are.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [ -z "${SWIRL:-}" ]; then
@@ -28,7 +28,8 @@ if [ -z "${SWIRL:-}" ]; then
 fi
 out=reports/paper/paper
 all="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum convergence
-     dry-disordered wet-long dry-snapshots wet-readings-weak wet-damping-paper dry-at-wet-maximum"
+     dry-disordered wet-long dry-snapshots wet-readings-weak wet-damping-paper dry-at-wet-maximum
+     dry-snapshots-fig5 dry-maximum-fine"
 if [ "${1:-}" = "--estimate" ]; then
     shift
     for name in ${*:-$all}; do
@@ -45,11 +46,13 @@ rules() {
     "$SWIRL" sensitivity "$@" --cutoffs 1.2 --windows 0.03,0.07 --min-neighbors 3 \
         --hexagonal-min-neighbors 3,6 --square-exactly-four false,true
 }
-# The points of sweep folder $1 whose frames are not here (a fresh checkout has the points'
-# summaries, not their frames): their rule tables are kept as committed, not rewritten.
+# The points of sweep folder $1 with neither frames nor an order record here (a fresh
+# checkout has the records, where they were made, not the frames): their rule tables are kept
+# as committed, not rewritten.
 frames_missing() {
     tail -n +2 "$1/results.csv" 2>/dev/null | cut -d, -f2 | while read -r point; do
-        [ -s "$1/points/$point/frames.txt" ] || echo "$point"
+        [ -s "$1/points/$point/frames.txt" ] || [ -s "$1/points/$point/order-record.bin" ] ||
+            echo "$point"
     done
 }
 status=0
@@ -63,8 +66,11 @@ for name in $sweeps; do
     # from stay in the points' folders, which are not committed.
     if [ -z "$(frames_missing "$out/$name")" ]; then
         rules "$out/$name" --out "$out/$name/rules" 2>&1 | tee -a "$out/$name/run.log" || status=1
+        # The five readings of the paper's classification text (docs/MODEL.md).
+        "$SWIRL" sensitivity "$out/$name" --readings all --out "$out/$name/readings" 2>&1 |
+            tee -a "$out/$name/run.log" || status=1
     else
-        echo "keeping $out/$name/rules: some points' frames are not here"
+        echo "keeping $out/$name/rules: some points have neither frames nor an order record here"
     fi
 done
 [ "$sweeps" = "$all" ] || exit $status
