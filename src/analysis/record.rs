@@ -9,9 +9,12 @@
 //! time-averaged reading). A rule reads a cell by its midpoint, so a rule whose q6 boundaries
 //! are cell edges (every centre and window a multiple of the quantum, as all the named
 //! readings are) classifies every disk-sample as the exact q6 would, unless that q6 lay within
-//! [`EDGE_TOLERANCE`] of a cell edge; the record counts those (`edge_samples`, zero in every
-//! record so far). For any other rule, [`OrderRecord::largest_error`] bounds what the
-//! quantisation can change.
+//! [`EDGE_TOLERANCE`] of the very edge a boundary of the rule lies on. The record counts the
+//! disk-samples at each edge (`edges`: q6 = 0 of a disk without neighbours and 1 of a chain
+//! are exact, and no boundary of the family lies there), and
+//! [`OrderRecord::largest_error`] adds those at a rule's boundaries to the share of the cells
+//! that a boundary between edges cuts: the most the quantisation can change, zero for the
+//! named readings.
 
 use crate::analysis::order::{classify, Bonds, DiskOrder, OrderAnalysis, OrderClass};
 use crate::config::{Order, Scheme};
@@ -287,11 +290,6 @@ impl OrderRecord {
         let n = self.disks.max(1) as f64;
         let count = |c| classes.iter().filter(|&&x| x == c).count() as f64 / n;
         (count(OrderClass::Hexagonal), count(OrderClass::Square))
-    }
-
-    /// The mean `f_hex` under `rule` (shorthand for tables).
-    pub fn mean_f_hex(&self, rule: &Order) -> f64 {
-        self.fractions(rule).0.mean
     }
 }
 
