@@ -313,6 +313,15 @@ pub fn score(
         frames,
         sweeps.join(", ")
     );
+    let bound = points.iter().map(|p| p.largest_error).fold(0.0, f64::max);
+    if bound > 0.0 {
+        let _ = writeln!(
+            md,
+            "Some classifier's window edges fall inside the order records' q6 cells: its \
+             fractions may be off by up to {bound:.2e} (the share of disk-samples in the cut \
+             cells); windows that are multiples of 5e-5 are read exactly.\n"
+        );
+    }
     md.push_str("The paper's numbers a classifier is scored on (RMS of the differences):\n\n");
     for (i, t) in targets.iter().enumerate() {
         let _ = writeln!(md, "- T{}: {}", i + 1, t.name);
