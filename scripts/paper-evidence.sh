@@ -29,7 +29,8 @@ fi
 out=reports/paper/paper
 all="dry-maximum wet-maximum wet-readings wet-snapshots wet-at-dry-maximum convergence
      dry-disordered wet-long dry-snapshots wet-readings-weak wet-damping-paper dry-at-wet-maximum
-     dry-snapshots-fig5 dry-maximum-fine wet-surface"
+     dry-snapshots-fig5 dry-maximum-fine wet-surface dry-damping-paper dry-filling-paper wet-band
+     wet-damping-seeds"
 if [ "${1:-}" = "--estimate" ]; then
     shift
     for name in ${*:-$all}; do
