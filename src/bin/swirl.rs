@@ -366,6 +366,11 @@ struct RunArgs {
     /// bit that of the uninterrupted run.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["init", "out"])]
     resume: Option<PathBuf>,
+    /// Replace the run that --out already holds: its files (summary, checkpoint, snapshots,
+    /// pictures, series, frames, figures) are removed before the new run starts. Without it a
+    /// folder holding a run is refused, so that two runs are never mixed in one folder.
+    #[arg(long, conflicts_with = "resume")]
+    replace: bool,
     /// Also write DIR/trajectory.xyz, FRAMES frames per drive cycle in one extended XYZ file
     /// that OVITO plays as an animation (the same as --set output.trajectory_per_cycle=FRAMES;
     /// FRAMES must divide protocol.samples_per_cycle, 20 by default).
@@ -506,6 +511,19 @@ fn run(args: RunArgs) -> Result<(), String> {
             .map_err(|e| format!("cannot install the signal handler: {e}"))?;
     }
 
+    // One process per run folder: the lock is held until the run ends.
+    let out = args.resume.clone().unwrap_or_else(|| args.out.clone());
+    if args.resume.is_some() && !out.is_dir() {
+        return Err(format!(
+            "{}: no such run folder; --resume needs the output folder of a run started with \
+             --checkpoint-every (or one stopped by Ctrl-C or SIGTERM)",
+            out.display()
+        ));
+    }
+    let _lock = lock_run_folder(&out)?;
+    if args.resume.is_none() {
+        clear_or_refuse_run_folder(&out, args.replace)?;
+    }
     let (progress, out) = if let Some(dir) = &args.resume {
         let progress = read_checkpoint(dir)?;
         let path = dir.join(checkpoint::FILE_NAME);
@@ -586,6 +604,81 @@ fn run(args: RunArgs) -> Result<(), String> {
     );
     println!("checksum {}", summary.checksum);
     print!("{}", describe_outputs(&out));
+    Ok(())
+}
+
+/// The command line as typed, with the program named `swirl`, for a lock file.
+fn command_line() -> String {
+    let mut words: Vec<String> = std::env::args().skip(1).collect();
+    words.insert(0, "swirl".into());
+    words.join(" ")
+}
+
+/// Lock the run folder `out` for this process (`io::folder_lock`), saying so when it takes
+/// over from a killed holder.
+fn lock_run_folder(out: &Path) -> Result<swirl::io::folder_lock::FolderLock, String> {
+    let lock = swirl::io::folder_lock::FolderLock::acquire(out, &command_line())?;
+    if let Some(previous) = lock.previous_holder() {
+        eprintln!(
+            "note: {} was last held by {previous}, which ended without releasing it (killed?); \
+             taking it over",
+            out.display()
+        );
+    }
+    Ok(lock)
+}
+
+/// A run folder's own files: what `swirl run` and `swirl plot` write into it.
+fn is_run_file(name: &str) -> bool {
+    matches!(
+        name,
+        "config.toml"
+            | "summary.json"
+            | "timeseries.csv"
+            | "checkpoint.swirl"
+            | "frames.txt"
+            | "trajectory.xyz"
+            | "last-good-state.xyz"
+            | "order-record.bin"
+    ) || (name.starts_with("snapshot-cycle-") && (name.ends_with(".xyz") || name.ends_with(".png")))
+        || (name.starts_with("timeseries-") && name.ends_with(".svg"))
+        || name.ends_with(".partial")
+}
+
+/// Refuse to start a new run in `out` when it holds one (its files would mix with the new
+/// run's), unless `replace`, which removes those files first. Other files are left alone.
+fn clear_or_refuse_run_folder(out: &Path, replace: bool) -> Result<(), String> {
+    let io_err = |e: std::io::Error| format!("{}: {e}", out.display());
+    let mut found: Vec<PathBuf> = fs::read_dir(out)
+        .map_err(io_err)?
+        .flatten()
+        .filter(|e| is_run_file(&e.file_name().to_string_lossy()))
+        .map(|e| e.path())
+        .collect();
+    found.sort();
+    if found.is_empty() {
+        return Ok(());
+    }
+    if !replace {
+        let what = if out.join("checkpoint.swirl").exists() && !out.join("summary.json").exists() {
+            format!(
+                "an unfinished run (continue it with swirl run --resume {})",
+                out.display()
+            )
+        } else {
+            "another run".to_string()
+        };
+        return Err(format!(
+            "{} holds {what}: {} of its files, e.g. {}; use another --out, or --replace to \
+             remove them and start afresh",
+            out.display(),
+            found.len(),
+            found[0].display()
+        ));
+    }
+    for path in &found {
+        fs::remove_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
     Ok(())
 }
 

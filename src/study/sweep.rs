@@ -3,8 +3,10 @@
 
 use crate::config::Config;
 use crate::io::atomic::write_atomic;
+use crate::io::folder_lock::{Attempt, FolderLock, Holder};
 use crate::protocol::run::{Estimate, RunSummary};
 use crate::study::point::{run_point, PointOutcome};
+use crate::study::runner::run_parallel;
 use crate::study::{self, Fidelity, Plan, Point, ResultRow, Shard, SweepFile};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -101,11 +103,21 @@ pub struct RunOptions<'a> {
     pub stop: &'a AtomicBool,
     /// What an interrupted point's error tells the user to do.
     pub resume_hint: &'a str,
+    /// This process as the point locks name it (the command line).
+    pub holder: &'a str,
+    /// Hears of each point that another process is running, before this one waits for it.
+    pub waiting: &'a (dyn Fn(&Point, &Holder) + Sync),
 }
 
 /// Run the points `chosen` (indices into `plan.points`, configurations in `configs`) into
 /// `out`/points/NAME, `jobs` at a time; `done` hears of each as it ends. The results come
 /// in the order of `chosen`, whatever the thread count.
+///
+/// Each point is locked while it runs (`io::folder_lock`), so several processes can work on
+/// one sweep folder (a job array given one folder, a sweep started twice): a process runs
+/// the points no other holds, then waits for those others hold, which it then finds
+/// finished and keeps (or, if their holder died, continues from their checkpoints). Every
+/// point runs once, and every process ends with all results.
 pub fn run_points(
     plan: &Plan,
     configs: &[Config],
@@ -114,20 +126,52 @@ pub fn run_points(
     options: &RunOptions,
     done: &(dyn Fn(&Point, PointOutcome, &RunSummary) + Sync),
 ) -> Result<Vec<Result<RunSummary, String>>, String> {
-    crate::study::runner::run_parallel(chosen, options.jobs, |&i| {
+    let run_locked = |i: usize, lock: FolderLock| -> Result<RunSummary, String> {
         let point = &plan.points[i];
         let dir = out.join("points").join(&point.name);
-        let (outcome, summary) = run_point(
+        let result = run_point(
             &configs[i],
             &dir,
             options.checkpoint_every,
             options.stop,
             options.resume_hint,
-        )
-        .map_err(|e| format!("point {}: {e}", point.name))?;
+        );
+        drop(lock);
+        // A point not begun (the sweep was stopped first) leaves no folder behind: the lock
+        // made it, and it is removed only while empty.
+        let _ = std::fs::remove_dir(&dir);
+        let (outcome, summary) = result.map_err(|e| format!("point {}: {e}", point.name))?;
         done(point, outcome, &summary);
         Ok(summary)
-    })
+    };
+    let point_dir = |i: usize| out.join("points").join(&plan.points[i].name);
+    // First the points no other process holds; the others' are left for the second pass.
+    let first = run_parallel(chosen, options.jobs, |&i| {
+        match FolderLock::try_acquire(&point_dir(i), options.holder) {
+            Ok(Attempt::Acquired(lock)) => Some(run_locked(i, lock)),
+            Ok(Attempt::Busy(_)) => None,
+            Err(e) => Some(Err(format!("point {}: {e}", plan.points[i].name))),
+        }
+    })?;
+    let held: Vec<usize> = chosen
+        .iter()
+        .zip(&first)
+        .filter(|(_, r)| r.is_none())
+        .map(|(&i, _)| i)
+        .collect();
+    let second = run_parallel(&held, options.jobs, |&i| {
+        let point = &plan.points[i];
+        FolderLock::acquire_waiting(&point_dir(i), options.holder, options.stop, &|h| {
+            (options.waiting)(point, h)
+        })
+        .map_err(|e| format!("point {}: {e}", point.name))
+        .and_then(|lock| run_locked(i, lock))
+    })?;
+    let mut second = second.into_iter();
+    Ok(first
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| second.next().expect("one result per held point")))
+        .collect())
 }
 
 /// One finished point in sweep.json: only what does not depend on the machine.

@@ -482,7 +482,7 @@ fn run_args(out: &Path) -> Vec<String> {
 }
 
 /// The next session of a run that may have been killed: resume from its checkpoint if it
-/// has one, else start it again.
+/// has one, else start it again, replacing what the killed start left.
 fn session_args(dir: &Path) -> Vec<String> {
     if dir.join(checkpoint::FILE_NAME).exists() {
         ["run", "--resume", &dir.display().to_string(), "--quiet"]
@@ -490,7 +490,9 @@ fn session_args(dir: &Path) -> Vec<String> {
             .map(|s| s.to_string())
             .collect()
     } else {
-        run_args(dir)
+        let mut args = run_args(dir);
+        args.push("--replace".into());
+        args
     }
 }
 
@@ -511,6 +513,9 @@ fn check_files_complete(dir: &Path) {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         if name.ends_with(".partial") {
             continue; // a write the kill interrupted; never read, removed by the next run
+        }
+        if name == swirl::io::folder_lock::FILE_NAME {
+            continue; // the killed holder's lock file, released by the system, taken over next
         }
         let bytes = std::fs::read(&path).unwrap();
         match path.extension().and_then(|e| e.to_str()) {
@@ -795,4 +800,144 @@ fn resume_refuses_another_configuration() {
         "{}",
         stderr(&o)
     );
+}
+
+/// One process per run folder: while a run holds its folder, a second run into it or a
+/// --resume of it is refused naming the holder's pid; once the holder is SIGKILLed (its lock
+/// released with it) --resume takes the folder over, says whose it was, and ends with the
+/// uninterrupted run's checksum.
+#[test]
+fn a_folder_in_use_is_refused_naming_its_holder_and_a_killed_holder_is_taken_over() {
+    let straight_dir = scratch("lock-straight");
+    let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(run_args(&straight_dir))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let straight = checksum_of(&o.stdout);
+
+    let dir = scratch("lock");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(run_args(&dir))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // The first checkpoint: the run is under way and resumable.
+    let start = std::time::Instant::now();
+    while !dir.join(checkpoint::FILE_NAME).exists() {
+        assert!(start.elapsed() < Duration::from_secs(120), "no checkpoint");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let holder = format!("pid {}", child.id());
+    let d = dir.to_str().unwrap();
+    for args in [
+        vec!["run", "--resume", d, "--quiet"],
+        vec!["run", "--out", d, "--cycles", "1", "--quiet", "--replace"],
+    ] {
+        let o = swirl(&args);
+        let err = stderr(&o);
+        if child.try_wait().unwrap().is_some() {
+            panic!("the run ended before the second process tried; lengthen it");
+        }
+        assert!(
+            !o.status.success(),
+            "{args:?} went ahead beside a running run"
+        );
+        assert!(
+            err.contains("is in use by") && err.contains(&holder),
+            "{err}"
+        );
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let o = swirl(&["run", "--resume", d, "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("taking it over") && err.contains(&holder),
+        "{err}"
+    );
+    assert_eq!(checksum_of(&o.stdout), straight);
+    assert!(!dir.join(swirl::io::folder_lock::FILE_NAME).exists());
+}
+
+/// `swirl run --out DIR` into a folder that holds another run is refused (its files would
+/// mix with the new run's); `--replace` removes that run's files, and only those.
+#[test]
+fn a_run_into_a_folder_holding_another_is_refused_unless_replaced() {
+    let dir = scratch("replace");
+    let d = dir.to_str().unwrap();
+    let first = [
+        "run", "--set", "P=10", "--cycles", "2", "--quiet", "--out", d,
+    ];
+    let o = swirl(&first);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("snapshot-cycle-0002.xyz").exists());
+    std::fs::write(dir.join("notes.txt"), "mine\n").unwrap();
+    let second = [
+        "run", "--set", "P=10", "--cycles", "1", "--quiet", "--out", d,
+    ];
+    let o = swirl(&second);
+    assert!(!o.status.success(), "a second run went into the folder");
+    let err = stderr(&o);
+    assert!(
+        err.contains("holds another run") && err.contains("--replace"),
+        "{err}"
+    );
+    let mut replaced = second.to_vec();
+    replaced.push("--replace");
+    let o = swirl(&replaced);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !dir.join("snapshot-cycle-0002.xyz").exists(),
+        "the old run's snapshot stayed"
+    );
+    assert!(dir.join("snapshot-cycle-0001.xyz").exists());
+    assert_eq!(
+        std::fs::read_to_string(dir.join("notes.txt")).unwrap(),
+        "mine\n"
+    );
+}
+
+/// Two `swirl sweep` processes on one folder (a sweep started twice, a job array given one
+/// folder) share its points: each point is run by exactly one of them, the other keeps it,
+/// and both end with every result.
+#[test]
+fn two_sweeps_on_one_folder_run_each_point_once() {
+    let dir = scratch("two-sweeps");
+    let out = dir.join("sweep");
+    let args = [
+        "sweep",
+        "--vary",
+        "P=10,12,14,16",
+        "--cycles",
+        "1",
+        "--jobs",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let spawn = || {
+        Command::new(env!("CARGO_BIN_EXE_swirl"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(), spawn());
+    let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+    assert!(a.status.success(), "{}", stderr(&a));
+    assert!(b.status.success(), "{}", stderr(&b));
+    let (ea, eb) = (stderr(&a), stderr(&b));
+    for p in ["P=10", "P=12", "P=14", "P=16"] {
+        let ran = |e: &str| e.contains(&format!("finished {p}:"));
+        let kept = |e: &str| e.contains(&format!("kept {p}:"));
+        assert!(
+            (ran(&ea) && kept(&eb)) || (ran(&eb) && kept(&ea)),
+            "{p} was not run by exactly one process:\n{ea}\n---\n{eb}"
+        );
+    }
+    assert_eq!(common::results_physics(&out).len(), 4);
 }

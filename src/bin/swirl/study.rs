@@ -145,11 +145,21 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
         ProgressBar::hidden()
     };
     let log = Mutex::new(());
+    let holder = {
+        let mut words: Vec<String> = std::env::args().skip(1).collect();
+        words.insert(0, "swirl".into());
+        words.join(" ")
+    };
     let options = study::sweep::RunOptions {
         jobs,
         checkpoint_every: args.checkpoint_every,
         stop: &stop,
         resume_hint: "run the same swirl sweep command again (finished points are kept)",
+        holder: &holder,
+        waiting: &|point, holder| {
+            let _guard = log.lock();
+            bar.suspend(|| eprintln!("waiting for {}: it is running in {holder}", point.name));
+        },
     };
     let results = study::sweep::run_points(
         &plan,
