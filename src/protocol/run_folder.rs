@@ -17,7 +17,7 @@
 use crate::analysis::order::{DiskOrder, OrderAnalysis};
 use crate::config::Config;
 use crate::engine::state::{Container, Disks, World};
-use crate::io::atomic::write_atomic;
+use crate::io::atomic::{naming, write_atomic};
 use crate::io::{picture, xyz};
 use crate::protocol::checkpoint;
 use crate::protocol::init::{check_inside_container, random_positions};
@@ -148,9 +148,26 @@ pub fn run_in_folder(
         checkpoint_every,
         stop: Some(stop),
     };
-    let outcome = continue_run(progress, &mut sink, control).map_err(io_err)?;
+    // A write that fails while the run goes on (a full disk) stops it; what is on disk stays
+    // whole (atomic writes), and the message says how to go on.
+    let stopped = |e: std::io::Error| {
+        let checkpoint = out.join(checkpoint::FILE_NAME);
+        let next = if checkpoint.exists() {
+            format!(
+                "its last checkpoint is {}; once the cause is mended (space freed), continue \
+                 with: {resume_hint}",
+                checkpoint.display()
+            )
+        } else {
+            "it has no checkpoint to continue from (--checkpoint-every keeps one); once the \
+             cause is mended, start it again"
+                .to_string()
+        };
+        format!("the run stopped: could not write {e}; {next}")
+    };
+    let outcome = continue_run(progress, &mut sink, control).map_err(stopped)?;
     bar.finish_and_clear();
-    sink.write_series().map_err(io_err)?;
+    sink.write_series().map_err(stopped)?;
     let summary = match outcome {
         RunOutcome::Finished(summary) => summary,
         RunOutcome::Interrupted(p) => {
@@ -177,7 +194,8 @@ pub fn run_in_folder(
         }
     };
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
-    write_atomic(&out.join("summary.json"), (json + "\n").as_bytes()).map_err(io_err)?;
+    let path = out.join("summary.json");
+    write_atomic(&path, (json + "\n").as_bytes()).map_err(|e| stopped(naming(&path, e)))?;
     Ok(*summary)
 }
 
@@ -310,8 +328,11 @@ impl FileSink {
         } else {
             trajectory_up_to(&fs::read_to_string(&path).unwrap_or_default(), step)
         };
-        write_atomic(&path, kept.as_bytes())?;
-        let file = fs::OpenOptions::new().append(true).open(&path)?;
+        write_atomic(&path, kept.as_bytes()).map_err(|e| naming(&path, e))?;
+        let file = fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(|e| naming(&path, e))?;
         self.trajectory = Some((file, self.samples_per_cycle / per_cycle));
         Ok(())
     }
@@ -350,7 +371,8 @@ impl FileSink {
             text.push('\n');
         }
         self.last_write = std::time::Instant::now();
-        write_atomic(&self.dir.join("timeseries.csv"), text.as_bytes())
+        let path = self.dir.join("timeseries.csv");
+        write_atomic(&path, text.as_bytes()).map_err(|e| naming(&path, e))
     }
 }
 
@@ -372,6 +394,7 @@ impl Observer for FileSink {
         match &mut self.trajectory {
             Some((file, every)) if (index % self.samples_per_cycle + 1).is_multiple_of(*every) => {
                 file.write_all(xyz::write_frame(world, orders).as_bytes())
+                    .map_err(|e| naming(&self.dir.join(TRAJECTORY), e))
             }
             _ => Ok(()),
         }
@@ -379,17 +402,18 @@ impl Observer for FileSink {
 
     fn frame(&mut self, world: &World) -> std::io::Result<()> {
         match &mut self.frames {
-            Some(file) => file.write_all(crate::io::frames::frame_text(world).as_bytes()),
+            Some(file) => file
+                .write_all(crate::io::frames::frame_text(world).as_bytes())
+                .map_err(|e| naming(&self.dir.join("frames.txt"), e)),
             None => Ok(()),
         }
     }
 
     fn snapshot(&mut self, cycle: u64, world: &World, orders: &[DiskOrder]) -> std::io::Result<()> {
         let stem = self.dir.join(format!("snapshot-cycle-{cycle:04}"));
-        write_atomic(
-            &stem.with_extension("xyz"),
-            xyz::write_frame(world, orders).as_bytes(),
-        )?;
+        let path = stem.with_extension("xyz");
+        write_atomic(&path, xyz::write_frame(world, orders).as_bytes())
+            .map_err(|e| naming(&path, e))?;
         let f = crate::analysis::order::fractions(orders);
         let caption = picture::Caption {
             lines: vec![
@@ -403,17 +427,17 @@ impl Observer for FileSink {
         };
         let png = picture::render_png(world, orders, self.image_size, &caption)
             .map_err(std::io::Error::other)?;
-        write_atomic(&stem.with_extension("png"), &png)
+        let path = stem.with_extension("png");
+        write_atomic(&path, &png).map_err(|e| naming(&path, e))
     }
 
     fn checkpoint(&mut self, progress: &crate::protocol::run::RunProgress) -> std::io::Result<()> {
         // The series first: a checkpoint never points past the rows on disk.
         self.rows = progress.samples.iter().map(series_row).collect();
         self.write_series()?;
-        write_atomic(
-            &self.dir.join(crate::protocol::checkpoint::FILE_NAME),
-            &crate::protocol::checkpoint::encode(progress),
-        )
+        let path = self.dir.join(crate::protocol::checkpoint::FILE_NAME);
+        write_atomic(&path, &crate::protocol::checkpoint::encode(progress))
+            .map_err(|e| naming(&path, e))
     }
     fn progress(&mut self, step: u64, total: u64) {
         if self.bar.is_hidden() {

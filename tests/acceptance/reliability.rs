@@ -941,3 +941,76 @@ fn two_sweeps_on_one_folder_run_each_point_once() {
     }
     assert_eq!(common::results_physics(&out).len(), 4);
 }
+
+/// A full disk: a run on a 512 KiB tmpfs fills it when it writes its last snapshot (after
+/// checkpoints at cycles 1–3: about 360 KiB are in use then, the snapshot's PNG needs 215 KiB
+/// more). It stops with a message naming the file and the cause and how to go on, leaves no
+/// temporary file, and once space is freed `--resume` ends with the uninterrupted run's
+/// checksum and files. Needs to mount a tmpfs (root); elsewhere it says it skipped.
+#[test]
+fn a_run_stopped_by_a_full_disk_names_the_file_and_resumes_once_space_is_freed() {
+    let straight_dir = scratch("full-straight");
+    let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(run_args(&straight_dir))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let straight = checksum_of(&o.stdout);
+
+    let mount = scratch("full-disk");
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=512k", "tmpfs"])
+        .arg(&mount)
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !mounted {
+        eprintln!("skipped: the full-disk test (cannot mount a tmpfs here; it needs root)");
+        return;
+    }
+    let dir = mount.join("run");
+    let result = std::panic::catch_unwind(|| {
+        let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
+            .args(run_args(&dir))
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "the run fitted in 512 KiB");
+        let err = stderr(&o);
+        assert!(
+            err.contains("could not write")
+                && err.contains(&format!("{}/snapshot-cycle-0004", dir.display()))
+                && err.contains("No space left on device")
+                && err.contains("continue with: swirl run --resume"),
+            "{err}"
+        );
+        for entry in std::fs::read_dir(&dir).unwrap().flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            assert!(!name.ends_with(".partial"), "{name} left behind");
+        }
+        check_files_complete(&dir);
+        let grown = Command::new("mount")
+            .args(["-o", "remount,size=4m"])
+            .arg(&mount)
+            .status()
+            .unwrap();
+        assert!(grown.success());
+        let o = swirl(&["run", "--resume", dir.to_str().unwrap(), "--quiet"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert_eq!(checksum_of(&o.stdout), straight);
+        for name in [
+            "timeseries.csv",
+            "snapshot-cycle-0004.xyz",
+            "snapshot-cycle-0004.png",
+        ] {
+            assert_eq!(
+                std::fs::read(dir.join(name)).unwrap(),
+                std::fs::read(straight_dir.join(name)).unwrap(),
+                "{name}"
+            );
+        }
+    });
+    let _ = Command::new("umount").arg(&mount).status();
+    if let Err(panic) = result {
+        std::panic::resume_unwind(panic);
+    }
+}
