@@ -43,3 +43,11 @@ pub fn results_physics(dir: &std::path::Path) -> Vec<swirl::study::ResultRow> {
         .map(swirl::study::ResultRow::physics)
         .collect()
 }
+
+/// Say that a test skipped its check, and why, in the normal output of `cargo test` (written
+/// to stderr directly: the test harness captures only the print macros, so an `eprintln!`
+/// would show only for a failing test or with `--nocapture`).
+pub fn skipped(what: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "\nnote: skipped {what}");
+}

@@ -8,7 +8,9 @@ use swirl::validation::lammps::{cross_check, failures, lammps_available, markdow
 #[test]
 fn two_body_impacts_agree_with_lammps() {
     if !lammps_available() {
-        eprintln!("skipped: LAMMPS (lmp) is not installed; scripts/install-bench-tools.sh lammps");
+        crate::common::skipped(
+            "the LAMMPS cross-check: lmp is not installed (scripts/install-bench-tools.sh lammps)",
+        );
         return;
     }
     let work = std::env::temp_dir().join(format!("swirl-lammps-{}", std::process::id()));
@@ -22,7 +24,9 @@ fn two_body_impacts_agree_with_lammps() {
 #[test]
 fn lammps_reads_the_masses_and_diameters_swirl_writes() {
     if !lammps_available() {
-        eprintln!("skipped: LAMMPS (lmp) is not installed; scripts/install-bench-tools.sh lammps");
+        crate::common::skipped(
+            "the LAMMPS cross-check: lmp is not installed (scripts/install-bench-tools.sh lammps)",
+        );
         return;
     }
     use swirl::config::Config;

@@ -965,7 +965,7 @@ fn a_run_stopped_by_a_full_disk_names_the_file_and_resumes_once_space_is_freed()
         .status()
         .is_ok_and(|s| s.success());
     if !mounted {
-        eprintln!("skipped: the full-disk test (cannot mount a tmpfs here; it needs root)");
+        common::skipped("the full-disk test: cannot mount a tmpfs here (it needs root)");
         return;
     }
     let dir = mount.join("run");

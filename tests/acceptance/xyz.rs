@@ -109,17 +109,17 @@ fn read_with_ase(path: &std::path::Path) -> Option<String> {
                 .iter()
                 .any(|e| String::from_utf8_lossy(&o.stderr).contains(e)) =>
         {
-            eprintln!(
-                "skipped: ASE cannot be imported (pip install ase): {}",
+            crate::common::skipped(&format!(
+                "the ASE reading test: ASE cannot be imported (pip install ase): {}",
                 String::from_utf8_lossy(&o.stderr)
                     .lines()
                     .last()
                     .unwrap_or("")
-            );
+            ));
             None
         }
         Err(e) => {
-            eprintln!("skipped: no python3 ({e})");
+            crate::common::skipped(&format!("the ASE reading test: no python3 ({e})"));
             None
         }
         Ok(o) => panic!(
