@@ -604,7 +604,62 @@ fn run(args: RunArgs) -> Result<(), String> {
     );
     println!("checksum {}", summary.checksum);
     print!("{}", describe_outputs(&out));
+    if let Some(note) = stationarity_note(&out, &summary) {
+        eprintln!("{note}");
+    }
     Ok(())
+}
+
+/// A note when f_hex still changes across the averaging window (the first half of its
+/// per-cycle means against the second, `statistics::Drift`), as it does after the default 10
+/// cycles: the mean printed is then not the state point's long-time value.
+fn stationarity_note(out: &Path, summary: &swirl::protocol::run::RunSummary) -> Option<String> {
+    let text = fs::read_to_string(out.join("timeseries.csv")).ok()?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next()?.split(',').collect();
+    let cycle = header.iter().position(|h| *h == "cycle")?;
+    let f_hex = header.iter().position(|h| *h == "f_hex")?;
+    let first = summary.cycles.saturating_sub(summary.averaged_cycles);
+    let mut blocks: Vec<(f64, usize)> = vec![(0.0, 0); summary.averaged_cycles as usize];
+    for line in lines {
+        let row: Vec<&str> = line.split(',').collect();
+        let (Some(c), Some(f)) = (
+            row.get(cycle).and_then(|v| v.parse::<f64>().ok()),
+            row.get(f_hex).and_then(|v| v.parse::<f64>().ok()),
+        ) else {
+            continue;
+        };
+        // A sample at t/P in (k − 1, k] belongs to cycle k.
+        let k = (c - 1e-9).ceil() as u64;
+        if k > first && k <= summary.cycles {
+            let b = &mut blocks[(k - first - 1) as usize];
+            b.0 += f;
+            b.1 += 1;
+        }
+    }
+    let means: Vec<f64> = blocks
+        .iter()
+        .filter(|b| b.1 > 0)
+        .map(|b| b.0 / b.1 as f64)
+        .collect();
+    let drift = swirl::analysis::statistics::Drift::of_blocks(&means)?;
+    drift.is_resolved().then(|| {
+        format!(
+            "note: f_hex is still {} across the averaging window ({:.3} over its first half, \
+             {:.3} over its second, ± {:.3}): the run has not reached a steady state, so its \
+             mean is not the state point's long-time value. The paper's protocol (--paper) runs \
+             100 cycles and averages the last 80; `swirl plot {}` shows the time series.",
+            if drift.second_half > drift.first_half {
+                "rising"
+            } else {
+                "falling"
+            },
+            drift.first_half,
+            drift.second_half,
+            drift.error,
+            out.display()
+        )
+    })
 }
 
 /// The command line as typed, with the program named `swirl`, for a lock file.
