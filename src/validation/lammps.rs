@@ -15,6 +15,7 @@
 use super::impact::{run_impact, ImpactOutcome, ImpactSetup, Target, FLAT_WALL_RADIUS};
 use crate::analysis::order::{fractions, OrderAnalysis};
 use crate::config::Config;
+use crate::engine::contact::normal::{HertzScale, NormalLaw};
 use crate::Vec2;
 use std::path::Path;
 use std::process::Command;
@@ -99,13 +100,10 @@ fn run_lammps(args: &[String]) -> Result<(), String> {
 pub enum LammpsWall {
     /// The plane `y = 0` (`fix wall/gran ... yplane`): the flat wall of swirl's impacts.
     Plane,
-    /// The container's cylinder of radius 12.25 (`fix wall/gran/region`), with the
-    /// coefficients of `benches/lammps/swirl.in`, whose effective radius it checks.
+    /// The container's cylinder (`fix wall/gran/region`, the configuration's radius), with
+    /// the coefficients of `benches/lammps/swirl.in`, whose effective radius it checks.
     Container,
 }
-
-/// The container radius of the paper (and of `benches/lammps/swirl.in`).
-pub const CONTAINER_RADIUS: f64 = 12.25;
 
 /// One impact in LAMMPS, set up as [`run_impact`] sets it up (the same gap, velocities,
 /// spin and time step; the wall is the plane `y = 0`), measured as it measures.
@@ -128,7 +126,7 @@ pub fn lammps_impact(
     // The state run_impact starts from; the plane y = 0 is a wall at offset 0.
     let (target, offset) = match (setup.target, wall) {
         (Target::Wall, LammpsWall::Plane) => ("wall", 0.0),
-        (Target::Wall, LammpsWall::Container) => ("region", CONTAINER_RADIUS),
+        (Target::Wall, LammpsWall::Container) => ("region", c.system.container_radius),
         (Target::Disk, _) => ("pair", 0.0),
     };
     let (positions, velocities) = setup.initial_state(offset);
@@ -138,8 +136,28 @@ pub fn lammps_impact(
         Some(p) => (p.y, velocities[1].x, velocities[1].y),
         None => (0.0, 0.0, 0.0),
     };
-    let r_eff = 0.25 * s1 * s2 / contact_distance;
-    let pk = 1.0 / (contact_distance * r_eff).sqrt();
+    // The ratio of swirl's Hertz factor to LAMMPS's, per contact (validation/lammps/impact.in).
+    let lammps_pair_radius = 0.25 * s1 * s2 / contact_distance;
+    let r1 = 0.5 * s1;
+    let lammps_plane_radius = r1;
+    let lammps_region_radius =
+        r1 * 2.0 * c.system.container_radius / (2.0 * c.system.container_radius - r1);
+    let ratio =
+        |swirl_diameter: f64, swirl_radius: f64, lammps_radius: f64| match c.contact.hertz_scale {
+            HertzScale::Diameter => (1.0 / (swirl_diameter * lammps_radius)).sqrt(),
+            HertzScale::EffectiveRadius => (swirl_radius / lammps_radius).sqrt(),
+        };
+    let pk = ratio(contact_distance, lammps_pair_radius, lammps_pair_radius);
+    let wpk = ratio(s1, r1, lammps_plane_radius);
+    let rpk = ratio(s1, r1, lammps_region_radius);
+    if c.contact.normal_law != NormalLaw::Hertz || c.capillary.wet {
+        return Err(
+            "the LAMMPS impacts compare the dry Hertz law (contact.normal_law = \"hertz\", \
+             wet = false); LAMMPS's gran/hertz/history has no other"
+                .into(),
+        );
+    }
+    let (p, w) = (&c.particle, &c.wall);
     std::fs::create_dir_all(work).map_err(|e| format!("{}: {e}", work.display()))?;
     let input = work.join("impact.in");
     let out = work.join("series.txt");
@@ -165,6 +183,27 @@ pub fn lammps_impact(
         ("db", format!("{s2:.17e}")),
         ("mb", format!("{m2:.17e}")),
         ("pk", format!("{pk:.17e}")),
+        ("wpk", format!("{wpk:.17e}")),
+        ("rpk", format!("{rpk:.17e}")),
+        ("d1", format!("{s1:.17e}")),
+        ("m1", format!("{:.17e}", c.system.disk_mass)),
+        ("kn", format!("{:.17e}", p.normal_stiffness)),
+        (
+            "kt",
+            format!("{:.17e}", p.normal_stiffness * p.tangential_stiffness_ratio),
+        ),
+        ("gn", format!("{:.17e}", p.normal_damping)),
+        ("gt", format!("{:.17e}", p.tangential_damping)),
+        ("mu", format!("{:.17e}", p.friction)),
+        ("wkn", format!("{:.17e}", w.normal_stiffness)),
+        (
+            "wkt",
+            format!("{:.17e}", w.normal_stiffness * w.tangential_stiffness_ratio),
+        ),
+        ("wgn", format!("{:.17e}", w.normal_damping)),
+        ("wgt", format!("{:.17e}", w.tangential_damping)),
+        ("wmu", format!("{:.17e}", w.friction)),
+        ("R", format!("{:.17e}", c.system.container_radius)),
         ("dt", format!("{dt:.17e}")),
         ("steps", steps.to_string()),
         ("out", out.display().to_string()),
@@ -190,7 +229,7 @@ pub fn lammps_impact(
             (Target::Wall, LammpsWall::Container) => {
                 let rho = (r[1] * r[1] + r[2] * r[2]).sqrt();
                 (
-                    rho + radius - CONTAINER_RADIUS,
+                    rho + radius - c.system.container_radius,
                     (r[1] * r[3] + r[2] * r[4]) / rho,
                 )
             }
@@ -293,7 +332,14 @@ impl CrossCheck {
 /// v_n = 1 and 15°–75°; a spinning disk head-on on the wall and on a disk; disks σ and 2σ at
 /// speed 1 and 20°–80° (Chung & Ooi's test 8); the container's cylinder head-on.
 pub fn impacts() -> Vec<(String, ImpactSetup, LammpsWall)> {
-    let config = Config::default();
+    impacts_of(&Config::default())
+}
+
+/// The impacts of [`impacts`] with the contact parameters of `config` (stiffnesses,
+/// dampings, frictions, disk size and mass, container radius, Hertz reading), all of which
+/// the LAMMPS input takes from it.
+pub fn impacts_of(config: &Config) -> Vec<(String, ImpactSetup, LammpsWall)> {
+    let config = config.clone();
     let mut out = Vec::new();
     for target in [Target::Disk, Target::Wall] {
         let name = match target {
@@ -336,7 +382,10 @@ pub fn impacts() -> Vec<(String, ImpactSetup, LammpsWall)> {
     // the curvature): checks the effective radius of the state-point input.
     for v in [0.1, 1.0, 3.0] {
         out.push((
-            format!("container wall (LAMMPS cylinder R = 12.25), head-on, v = {v}"),
+            format!(
+                "container wall (LAMMPS cylinder R = {}), head-on, v = {v}",
+                config.system.container_radius
+            ),
             ImpactSetup::new(&config, Target::Wall, v),
             LammpsWall::Container,
         ));
@@ -346,7 +395,12 @@ pub fn impacts() -> Vec<(String, ImpactSetup, LammpsWall)> {
 
 /// Run every impact in both engines (LAMMPS's files in `work`).
 pub fn cross_check(work: &Path) -> Result<Vec<CrossCheck>, String> {
-    impacts()
+    cross_check_of(&Config::default(), work)
+}
+
+/// [`cross_check`] with the contact parameters of `config`.
+pub fn cross_check_of(config: &Config, work: &Path) -> Result<Vec<CrossCheck>, String> {
+    impacts_of(config)
         .into_iter()
         .enumerate()
         .map(|(k, (label, setup, wall))| {
@@ -610,13 +664,51 @@ pub fn lammps_state_point(
     .iter()
     .map(|s| s.to_string())
     .collect();
+    let sigma = config.system.disk_diameter;
+    let r = 0.5 * sigma;
+    let big_r = config.system.container_radius;
+    let (pair_radius, region_radius) = (0.25 * sigma, r * 2.0 * big_r / (2.0 * big_r - r));
+    let (pk, rpk) = match config.contact.hertz_scale {
+        HertzScale::Diameter => (
+            (1.0 / (sigma * pair_radius)).sqrt(),
+            (1.0 / (sigma * region_radius)).sqrt(),
+        ),
+        HertzScale::EffectiveRadius => (1.0, (r / region_radius).sqrt()),
+    };
+    let (p, w) = (&config.particle, &config.wall);
     for (k, v) in [
         ("data", data.display().to_string()),
+        ("m", format!("{:.17e}", config.system.disk_mass)),
+        ("kn", format!("{:.17e}", p.normal_stiffness)),
+        (
+            "kt",
+            format!("{:.17e}", p.normal_stiffness * p.tangential_stiffness_ratio),
+        ),
+        ("gn", format!("{:.17e}", p.normal_damping)),
+        ("gt", format!("{:.17e}", p.tangential_damping)),
+        ("mu", format!("{:.17e}", p.friction)),
+        ("wkn", format!("{:.17e}", w.normal_stiffness)),
+        (
+            "wkt",
+            format!("{:.17e}", w.normal_stiffness * w.tangential_stiffness_ratio),
+        ),
+        ("wgn", format!("{:.17e}", w.normal_damping)),
+        ("wgt", format!("{:.17e}", w.tangential_damping)),
+        ("wmu", format!("{:.17e}", w.friction)),
+        ("R", format!("{big_r:.17e}")),
+        ("pk", format!("{pk:.17e}")),
+        ("rpk", format!("{rpk:.17e}")),
         ("dt", format!("{:.17e}", config.time_step())),
         ("A", format!("{:.17e}", config.drive.amplitude)),
         ("P", format!("{:.17e}", config.drive.period)),
         ("gb", format!("{:.17e}", config.bottom.damping)),
-        ("gx", "0".into()),
+        (
+            "gx",
+            format!(
+                "{:.17e}",
+                config.external.acceleration[0] * config.system.disk_mass
+            ),
+        ),
         ("skin", format!("{}", config.numerics.skin)),
         ("warm", warm.to_string()),
         ("every", every.to_string()),
@@ -795,7 +887,9 @@ pub fn report_markdown(
          `benches/lammps/swirl.in`): `pair_style gran/hertz/history`, `fix wall/gran` and\n\
          `wall/gran/region hertz/history`, `fix nve/sphere disc`, `fix enforce2d`, the bottom drag as\n\
          `fix viscous` plus `fix addforce`. The coefficients are mapped in the inputs' headers:\n\
-         LAMMPS multiplies the Hertz law by `sqrt(δ R_eff)`, swirl by `sqrt(δ/d)`.\n\n\
+         LAMMPS multiplies the Hertz law by `sqrt(δ R_eff)`, swirl by `sqrt(δ/d)`. Every\n\
+         parameter (stiffnesses, dampings, frictions, disk size and mass, container radius, the\n\
+         Hertz reading) is passed from swirl's configuration.\n\n\
          ## Two-body impacts\n\n\
          The same initial state in both (gap, velocities, spin, dt = t_c/50 of the paper), each\n\
          measured the same way from its step-by-step states (`src/validation/lammps.rs`). N_c is\n\

@@ -3,7 +3,9 @@
 //! `lmp` is not installed (`scripts/install-bench-tools.sh lammps`; `.ci/run` installs it
 //! when it can). The report with the tables: `swirl cross-check --out reports/lammps`.
 
-use swirl::validation::lammps::{cross_check, failures, lammps_available, markdown_table};
+use swirl::validation::lammps::{
+    cross_check, cross_check_of, failures, lammps_available, markdown_table,
+};
 
 #[test]
 fn two_body_impacts_agree_with_lammps() {
@@ -71,4 +73,46 @@ fn lammps_reads_the_masses_and_diameters_swirl_writes() {
         .collect();
     approx::assert_relative_eq!(row[1], config.system.disk_mass, max_relative = 1e-12);
     approx::assert_relative_eq!(row[2], config.system.disk_diameter, max_relative = 1e-12);
+}
+
+/// The LAMMPS input takes every contact parameter from the configuration: with every one of
+/// them changed from the paper's (stiffnesses, dampings, frictions, the tangential ratio, the
+/// container), under both readings of the Hertz factor, the impacts agree within the same
+/// bounds as at the paper's values. (A changed parameter used to read as a physics
+/// disagreement, the input having the paper's numbers written in.)
+#[test]
+fn impacts_agree_with_lammps_when_the_contact_parameters_change() {
+    if !lammps_available() {
+        crate::common::skipped(
+            "the LAMMPS cross-check: lmp is not installed (scripts/install-bench-tools.sh lammps)",
+        );
+        return;
+    }
+    for scale in ["diameter", "effective-radius"] {
+        let config = swirl::config::Config::default()
+            .with_overrides(&[
+                "particle.normal_stiffness=4e5".into(),
+                "particle.tangential_stiffness_ratio=0.4".into(),
+                "particle.friction=0.3".into(),
+                "particle.normal_damping=25".into(),
+                "particle.tangential_damping=5".into(),
+                "wall.normal_stiffness=7e5".into(),
+                "wall.tangential_stiffness_ratio=0.25".into(),
+                "wall.friction=0.2".into(),
+                "wall.normal_damping=40".into(),
+                "wall.tangential_damping=12".into(),
+                "system.container_radius=9.5".into(),
+                "system.disks=100".into(),
+                format!("contact.hertz_scale={scale}"),
+            ])
+            .unwrap();
+        let work = std::env::temp_dir().join(format!(
+            "swirl-lammps-changed-{scale}-{}",
+            std::process::id()
+        ));
+        let checks = cross_check_of(&config, &work).expect("both engines run every impact");
+        let failed: Vec<String> = checks.iter().flat_map(failures).collect();
+        let _ = std::fs::remove_dir_all(&work);
+        assert!(failed.is_empty(), "{scale}:\n{}", failed.join("\n"));
+    }
 }
