@@ -157,7 +157,6 @@ pub fn lammps_impact(
                 .into(),
         );
     }
-    let (p, w) = (&c.particle, &c.wall);
     std::fs::create_dir_all(work).map_err(|e| format!("{}: {e}", work.display()))?;
     let input = work.join("impact.in");
     let out = work.join("series.txt");
@@ -187,29 +186,13 @@ pub fn lammps_impact(
         ("rpk", format!("{rpk:.17e}")),
         ("d1", format!("{s1:.17e}")),
         ("m1", format!("{:.17e}", c.system.disk_mass)),
-        ("kn", format!("{:.17e}", p.normal_stiffness)),
-        (
-            "kt",
-            format!("{:.17e}", p.normal_stiffness * p.tangential_stiffness_ratio),
-        ),
-        ("gn", format!("{:.17e}", p.normal_damping)),
-        ("gt", format!("{:.17e}", p.tangential_damping)),
-        ("mu", format!("{:.17e}", p.friction)),
-        ("wkn", format!("{:.17e}", w.normal_stiffness)),
-        (
-            "wkt",
-            format!("{:.17e}", w.normal_stiffness * w.tangential_stiffness_ratio),
-        ),
-        ("wgn", format!("{:.17e}", w.normal_damping)),
-        ("wgt", format!("{:.17e}", w.tangential_damping)),
-        ("wmu", format!("{:.17e}", w.friction)),
-        ("R", format!("{:.17e}", c.system.container_radius)),
         ("dt", format!("{dt:.17e}")),
         ("steps", steps.to_string()),
         ("out", out.display().to_string()),
     ] {
         args.extend(var(k, v));
     }
+    args.extend(contact_variables(c));
     run_lammps(&args)?;
     let text = std::fs::read_to_string(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let rows: Vec<Vec<f64>> = text
@@ -326,6 +309,29 @@ impl CrossCheck {
         };
         NORMAL_TOLERANCE + geometry
     }
+}
+
+/// The `-var` arguments of the contact parameters both LAMMPS inputs read from the
+/// configuration: the particles' and the wall's k_n, k_t, γ_n, γ_t and friction, and the
+/// container's radius.
+fn contact_variables(config: &Config) -> Vec<String> {
+    let (p, w) = (&config.particle, &config.wall);
+    [
+        ("kn", p.normal_stiffness),
+        ("kt", p.normal_stiffness * p.tangential_stiffness_ratio),
+        ("gn", p.normal_damping),
+        ("gt", p.tangential_damping),
+        ("mu", p.friction),
+        ("wkn", w.normal_stiffness),
+        ("wkt", w.normal_stiffness * w.tangential_stiffness_ratio),
+        ("wgn", w.normal_damping),
+        ("wgt", w.tangential_damping),
+        ("wmu", w.friction),
+        ("R", config.system.container_radius),
+    ]
+    .into_iter()
+    .flat_map(|(k, v)| ["-var".to_string(), k.to_string(), format!("{v:.17e}")])
+    .collect()
 }
 
 /// The impacts of the cross-check: pair and wall, head-on at v = 0.1, 1, 3; oblique at
@@ -675,27 +681,9 @@ pub fn lammps_state_point(
         ),
         HertzScale::EffectiveRadius => (1.0, (r / region_radius).sqrt()),
     };
-    let (p, w) = (&config.particle, &config.wall);
     for (k, v) in [
         ("data", data.display().to_string()),
         ("m", format!("{:.17e}", config.system.disk_mass)),
-        ("kn", format!("{:.17e}", p.normal_stiffness)),
-        (
-            "kt",
-            format!("{:.17e}", p.normal_stiffness * p.tangential_stiffness_ratio),
-        ),
-        ("gn", format!("{:.17e}", p.normal_damping)),
-        ("gt", format!("{:.17e}", p.tangential_damping)),
-        ("mu", format!("{:.17e}", p.friction)),
-        ("wkn", format!("{:.17e}", w.normal_stiffness)),
-        (
-            "wkt",
-            format!("{:.17e}", w.normal_stiffness * w.tangential_stiffness_ratio),
-        ),
-        ("wgn", format!("{:.17e}", w.normal_damping)),
-        ("wgt", format!("{:.17e}", w.tangential_damping)),
-        ("wmu", format!("{:.17e}", w.friction)),
-        ("R", format!("{big_r:.17e}")),
         ("pk", format!("{pk:.17e}")),
         ("rpk", format!("{rpk:.17e}")),
         ("dt", format!("{:.17e}", config.time_step())),
@@ -717,6 +705,7 @@ pub fn lammps_state_point(
     ] {
         args.extend(["-var".to_string(), k.to_string(), v]);
     }
+    args.extend(contact_variables(config));
     run_lammps(&args).map_err(|e| format!("{}: {e}", work.display()))?;
     let text = std::fs::read_to_string(&dump).map_err(|e| format!("{}: {e}", dump.display()))?;
     let container = config.container();

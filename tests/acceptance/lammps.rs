@@ -7,12 +7,20 @@ use swirl::validation::lammps::{
     cross_check, cross_check_of, failures, lammps_available, markdown_table,
 };
 
-#[test]
-fn two_body_impacts_agree_with_lammps() {
-    if !lammps_available() {
+/// Whether `lmp` runs here; where not, the test says it skipped.
+fn lammps_here() -> bool {
+    let here = lammps_available();
+    if !here {
         crate::common::skipped(
             "the LAMMPS cross-check: lmp is not installed (scripts/install-bench-tools.sh lammps)",
         );
+    }
+    here
+}
+
+#[test]
+fn two_body_impacts_agree_with_lammps() {
+    if !lammps_here() {
         return;
     }
     let work = std::env::temp_dir().join(format!("swirl-lammps-{}", std::process::id()));
@@ -25,10 +33,7 @@ fn two_body_impacts_agree_with_lammps() {
 
 #[test]
 fn lammps_reads_the_masses_and_diameters_swirl_writes() {
-    if !lammps_available() {
-        crate::common::skipped(
-            "the LAMMPS cross-check: lmp is not installed (scripts/install-bench-tools.sh lammps)",
-        );
+    if !lammps_here() {
         return;
     }
     use swirl::config::Config;
@@ -82,10 +87,7 @@ fn lammps_reads_the_masses_and_diameters_swirl_writes() {
 /// disagreement, the input having the paper's numbers written in.)
 #[test]
 fn impacts_agree_with_lammps_when_the_contact_parameters_change() {
-    if !lammps_available() {
-        crate::common::skipped(
-            "the LAMMPS cross-check: lmp is not installed (scripts/install-bench-tools.sh lammps)",
-        );
+    if !lammps_here() {
         return;
     }
     for scale in ["diameter", "effective-radius"] {

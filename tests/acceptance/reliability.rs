@@ -496,6 +496,19 @@ fn session_args(dir: &Path) -> Vec<String> {
     }
 }
 
+/// The run of [`run_args`] without interruption, in scratch folder `name`: its folder and
+/// checksum, what an interrupted run must end with.
+fn uninterrupted_run(name: &str) -> (PathBuf, String) {
+    let dir = scratch(name);
+    let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
+        .args(run_args(&dir))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let checksum = checksum_of(&o.stdout);
+    (dir, checksum)
+}
+
 fn checksum_of(stdout: &[u8]) -> String {
     String::from_utf8_lossy(stdout)
         .lines()
@@ -555,13 +568,7 @@ fn check_files_complete(dir: &Path) {
 
 #[test]
 fn sigint_and_sigterm_stop_with_a_checkpoint_and_the_resumed_run_matches() {
-    let straight_dir = scratch("term-straight");
-    let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
-        .args(run_args(&straight_dir))
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let straight = checksum_of(&o.stdout);
+    let (straight_dir, straight) = uninterrupted_run("term-straight");
 
     for signal in ["INT", "TERM"] {
         let dir = scratch(&format!("signal-{signal}"));
@@ -611,13 +618,7 @@ fn kills_wanted() -> usize {
 
 #[test]
 fn sigkill_at_random_moments_loses_nothing() {
-    let straight_dir = scratch("kill-straight");
-    let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
-        .args(run_args(&straight_dir))
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let straight = checksum_of(&o.stdout);
+    let (straight_dir, straight) = uninterrupted_run("kill-straight");
 
     let dir = scratch("kill");
     // Kill moments from a fixed seed, spread over the run (about 2-3 s on 2 cores).
@@ -808,13 +809,7 @@ fn resume_refuses_another_configuration() {
 /// uninterrupted run's checksum.
 #[test]
 fn a_folder_in_use_is_refused_naming_its_holder_and_a_killed_holder_is_taken_over() {
-    let straight_dir = scratch("lock-straight");
-    let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
-        .args(run_args(&straight_dir))
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let straight = checksum_of(&o.stdout);
+    let (_, straight) = uninterrupted_run("lock-straight");
 
     let dir = scratch("lock");
     let mut child = Command::new(env!("CARGO_BIN_EXE_swirl"))
@@ -949,13 +944,7 @@ fn two_sweeps_on_one_folder_run_each_point_once() {
 /// checksum and files. Needs to mount a tmpfs (root); elsewhere it says it skipped.
 #[test]
 fn a_run_stopped_by_a_full_disk_names_the_file_and_resumes_once_space_is_freed() {
-    let straight_dir = scratch("full-straight");
-    let o = Command::new(env!("CARGO_BIN_EXE_swirl"))
-        .args(run_args(&straight_dir))
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let straight = checksum_of(&o.stdout);
+    let (straight_dir, straight) = uninterrupted_run("full-straight");
 
     let mount = scratch("full-disk");
     let mounted = Command::new("mount")
