@@ -2,8 +2,8 @@
 //! (250 disks each): the default dry state point from its random start, the same after the
 //! cluster has formed, a wet bridged cluster, a pile pressed against the wall, and the formed
 //! wet cluster of the paper's wet maximum. For each: the pair-force pass, one full time step,
-//! the neighbour rebuild and the q6 analysis. All five states are prepared (or read from
-//! the cache) before the first benchmark runs, also when a filter picks one:
+//! the neighbour rebuild and the q6 analysis. A state is prepared (or read from the cache)
+//! only when a benchmark of it is to run, so a filter that picks one prepares one:
 //! `cargo bench --bench engine -- 'wet-cluster/full step'`.
 //!
 //! `cargo bench --bench engine` runs them all; the prepared states are kept in
@@ -27,8 +27,52 @@ fn state_cache() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench-states")
 }
 
+/// The names of a system's benchmarks, as criterion's filter sees them.
+const BENCHMARKS: [&str; 4] = [
+    "pair forces",
+    "full step",
+    "neighbour rebuild",
+    "q6 analysis",
+];
+
+/// Whether the command line's filter (its first argument that is not an option) can pick a
+/// benchmark of `scenario`: a literal filter must be part of one of its ids, as criterion's
+/// regular-expression match of a literal is; a filter with pattern characters is assumed to
+/// pick any.
+fn wanted(scenario: &str) -> bool {
+    let mut args = std::env::args().skip(1);
+    let mut filter = None;
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--bench" | "--test" | "--exact" | "--list" | "--nocapture" | "--quiet"
+            | "--verbose" | "--noplot" | "--discard-baseline" | "--ignored"
+            | "--include-ignored" | "--quick" => {}
+            _ if a.starts_with("--") => {
+                // Options with a value: --save-baseline NAME, --baseline NAME, and the like.
+                if !a.contains('=') {
+                    args.next();
+                }
+            }
+            _ => {
+                filter = Some(a);
+                break;
+            }
+        }
+    }
+    let Some(filter) = filter else { return true };
+    if filter.chars().any(|c| ".*+?()[]{}|^$\\".contains(c)) {
+        return true;
+    }
+    BENCHMARKS
+        .iter()
+        .any(|b| format!("{scenario}/{b}").contains(&filter))
+}
+
 fn engine(c: &mut Criterion) {
     for scenario in Scenario::ALL {
+        if !wanted(scenario.name()) {
+            continue;
+        }
         eprintln!(
             "preparing {} (cached in {})",
             scenario.name(),
@@ -45,7 +89,7 @@ fn engine(c: &mut Criterion) {
         group.throughput(Throughput::Elements(candidates));
         {
             let (mut w, mut s) = (world.clone(), stepper.clone());
-            group.bench_function("pair forces", |b| {
+            group.bench_function(BENCHMARKS[0], |b| {
                 b.iter(|| s.pair_forces(&mut w, HistoryMode::Keep))
             });
         }
@@ -54,9 +98,9 @@ fn engine(c: &mut Criterion) {
         group.throughput(Throughput::Elements(disks));
         {
             let (mut w, mut s) = (world.clone(), stepper.clone());
-            group.bench_function("full step", |b| b.iter(|| s.step(&mut w)));
+            group.bench_function(BENCHMARKS[1], |b| b.iter(|| s.step(&mut w)));
         }
-        group.bench_function("neighbour rebuild", |b| {
+        group.bench_function(BENCHMARKS[2], |b| {
             b.iter_batched_ref(
                 || (world.clone(), stepper.clone()),
                 |(w, s)| s.rebuild_neighbors(w),
@@ -65,7 +109,7 @@ fn engine(c: &mut Criterion) {
         });
         {
             let mut analysis = OrderAnalysis::default();
-            group.bench_function("q6 analysis", |b| {
+            group.bench_function(BENCHMARKS[3], |b| {
                 b.iter(|| analysis.analyze(&world.disks.position, &config.order))
             });
         }
