@@ -184,6 +184,13 @@ pub fn plot_folder(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, Strin
     if dir.join("timeseries.csv").is_file() && !dir.join("sweep.toml").exists() {
         return plot_run(dir, out);
     }
+    if !dir.is_dir() {
+        return Err(format!(
+            "{}: no such folder; `swirl plot DIR` draws a sweep folder or a run folder (the \
+             --out of swirl sweep or swirl run)",
+            dir.display()
+        ));
+    }
     if !dir.join("sweep.toml").exists() {
         return Err(if dir.join("sweep.json").exists() {
             format!(

@@ -245,9 +245,15 @@ fn each_message_a_newcomer_met_says_what_is_wrong_and_how_to_say_it() {
             1,
             "order.window: is 2, so the hexagonal window around 0.7408 and the square window",
         ),
-        // swirl plot on a folder that is not a sweep made from a file.
+        // swirl plot on a path that does not exist, and on a folder that holds neither a
+        // sweep made from a file nor a run.
         (
             vec!["plot", "/no/such/folder"],
+            1,
+            "/no/such/folder: no such folder",
+        ),
+        (
+            vec!["plot", env!("CARGO_MANIFEST_DIR")],
             1,
             "neither a sweep folder (sweep.toml) nor a run folder (timeseries.csv)",
         ),
