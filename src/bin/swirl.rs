@@ -521,9 +521,6 @@ fn run(args: RunArgs) -> Result<(), String> {
         ));
     }
     let _lock = lock_run_folder(&out)?;
-    if args.resume.is_none() {
-        clear_or_refuse_run_folder(&out, args.replace)?;
-    }
     let (progress, out) = if let Some(dir) = &args.resume {
         let progress = read_checkpoint(dir)?;
         let path = dir.join(checkpoint::FILE_NAME);
@@ -571,6 +568,9 @@ fn run(args: RunArgs) -> Result<(), String> {
             }
             _ => random_start(&config)?,
         };
+        // Only now, with the configuration and the snapshot read (either may be a file of the
+        // old run), is the folder's old run refused or removed.
+        clear_or_refuse_run_folder(&out, args.replace)?;
         (progress, args.out.clone())
     };
     let summary = run_in_folder(

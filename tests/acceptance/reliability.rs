@@ -880,8 +880,11 @@ fn a_run_into_a_folder_holding_another_is_refused_unless_replaced() {
         err.contains("holds another run") && err.contains("--replace"),
         "{err}"
     );
+    // The new run's configuration may be the old run's own config.toml: it is read before
+    // the old run's files go.
+    let config = dir.join("config.toml").display().to_string();
     let mut replaced = second.to_vec();
-    replaced.push("--replace");
+    replaced.extend(["--replace", "--config", &config]);
     let o = swirl(&replaced);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
