@@ -126,9 +126,10 @@ pub fn run_points(
     options: &RunOptions,
     done: &(dyn Fn(&Point, PointOutcome, &RunSummary) + Sync),
 ) -> Result<Vec<Result<RunSummary, String>>, String> {
+    let point_dir = |i: usize| out.join("points").join(&plan.points[i].name);
     let run_locked = |i: usize, lock: FolderLock| -> Result<RunSummary, String> {
         let point = &plan.points[i];
-        let dir = out.join("points").join(&point.name);
+        let dir = point_dir(i);
         let result = run_point(
             &configs[i],
             &dir,
@@ -144,7 +145,6 @@ pub fn run_points(
         done(point, outcome, &summary);
         Ok(summary)
     };
-    let point_dir = |i: usize| out.join("points").join(&plan.points[i].name);
     // First the points no other process holds; the others' are left for the second pass.
     let first = run_parallel(chosen, options.jobs, |&i| {
         match FolderLock::try_acquire(&point_dir(i), options.holder) {

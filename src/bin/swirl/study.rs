@@ -145,11 +145,7 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
         ProgressBar::hidden()
     };
     let log = Mutex::new(());
-    let holder = {
-        let mut words: Vec<String> = std::env::args().skip(1).collect();
-        words.insert(0, "swirl".into());
-        words.join(" ")
-    };
+    let holder = crate::command_line();
     let options = study::sweep::RunOptions {
         jobs,
         checkpoint_every: args.checkpoint_every,
