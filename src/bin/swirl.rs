@@ -16,6 +16,8 @@ use swirl::protocol::run_folder::{
     describe_config, random_start, read_checkpoint, run_in_folder, snapshot_start,
 };
 
+#[path = "swirl/refine.rs"]
+mod refine;
 #[path = "swirl/study.rs"]
 mod study;
 use study::{merge, plot, sensitivity, sweep};
@@ -81,7 +83,7 @@ enum Command {
     /// Finished points are kept, so rerunning the same command after a crash or Ctrl-C only
     /// runs what is missing. Writes DIR/points/<point>/, DIR/results.csv and DIR/sweep.json.
     #[command(
-        after_help = "Examples:\n  swirl sweep validation/paper/dry-damping.toml --fidelity quick --out dry-damping\n  swirl sweep --vary A=5,7,9.5 --vary P=55,80 --seeds 1,2 --cycles 10 --out grid\n  swirl sweep validation/paper/dry-diagram.toml --shard 2/4 --out dry-diagram"
+        after_help = "Examples:\n  swirl sweep validation/paper/dry-damping.toml --fidelity quick --out dry-damping\n  swirl sweep --vary A=5,7,9.5 --vary P=55,80 --seeds 1,2 --cycles 10 --out grid\n  swirl sweep validation/paper/dry-diagram.toml --shard 2/4 --out dry-diagram\n  swirl sweep validation/paper/dry-diagram.toml --refine --out dry-map   # coarse grid, then along the contour"
     )]
     Sweep(SweepArgs),
     /// Join the results of a sweep's shards (from one folder or several) into results.csv.
@@ -161,6 +163,13 @@ struct SweepArgs {
     /// DIR/results-shard-K-of-N.csv, which `swirl merge DIR` joins.
     #[arg(long, value_name = "K/N", value_parser = swirl::study::Shard::parse)]
     shard: Option<swirl::study::Shard>,
+    /// Refine the contour of the sweep file's [refine] section: run its coarse grid, then
+    /// round by round the points it adds where neighbours straddle the contour, until the
+    /// contour is placed to the stated resolution and error. With --shard, one round's slice
+    /// per command (run it again for the next round). DIR/refinement.md says why each point
+    /// was added.
+    #[arg(long, requires = "file", conflicts_with = "reclassify")]
+    refine: bool,
     /// Do not run: print what the sweep costs and how much of it is still to run in DIR (its
     /// finished points and checkpoints taken off), and write nothing.
     #[arg(long, conflicts_with = "slurm")]

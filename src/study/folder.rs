@@ -37,6 +37,43 @@ pub fn claim_folder(out: &Path, plan: &Plan) -> Result<(), String> {
     write_atomic(&path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// For a refined sweep (`swirl sweep --refine`), whose plan grows by rounds: write
+/// DIR/plan.json unless the folder holds this plan or a longer one that begins with it, and
+/// refuse a plan that differs from the folder's where both have points (another sweep, or a
+/// refinement planned from other results).
+pub fn claim_refined_folder(out: &Path, plan: &Plan) -> Result<(), String> {
+    let path = out.join("plan.json");
+    if let Ok(existing) = fs::read_to_string(&path) {
+        let held: Plan =
+            serde_json::from_str(&existing).map_err(|e| format!("{}: {e}", path.display()))?;
+        let n = held.points.len().min(plan.points.len());
+        if held.title != plan.title
+            || held.fidelity != plan.fidelity
+            || held.points[..n] != plan.points[..n]
+        {
+            let first = (0..n).find(|&i| held.points[i] != plan.points[i]);
+            let at = first.map_or(String::new(), |i| {
+                format!(
+                    " (point {i}: {} there, {} here)",
+                    held.points[i].name, plan.points[i].name
+                )
+            });
+            return Err(format!(
+                "{} holds another sweep or refinement (`{}` at {} fidelity){at}; its finished \
+                 points would not match this one. Use another --out, or remove the folder.",
+                out.display(),
+                held.title,
+                held.fidelity.name()
+            ));
+        }
+        if held.points.len() >= plan.points.len() {
+            return Ok(());
+        }
+    }
+    let json = serde_json::to_string_pretty(plan).expect("plans serialise") + "\n";
+    write_atomic(&path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// Every results file of a sweep folder: results.csv and the shards'.
 pub fn results_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
     let entries = fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -223,7 +260,16 @@ pub fn plot_folder(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, Strin
     }
     let out = out.map_or_else(|| dir.to_path_buf(), Path::to_path_buf);
     fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let mut files = crate::study::plot::figures(&spec, &rows, &file.title)?;
+    let refined = match &file.refine {
+        Some(r) => Some(crate::study::plot::Refined::of(
+            r,
+            &file.lattice(&dir.join("sweep.toml").display().to_string())?,
+            &rows,
+        )),
+        None => None,
+    };
+    let mut files =
+        crate::study::plot::figures_refined(&spec, &rows, &file.title, refined.as_ref())?;
     if spec.kind == PlotKind::Snapshots {
         files.push(snapshot_panel(dir, &spec, &rows, &file.title)?);
     }

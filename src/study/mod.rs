@@ -1,10 +1,11 @@
 //! Studies of many state points: sweep files and their plan (`sweep_file`), running the
 //! points on all cores (`runner`), one point's keep / reclassify / resume policy (`point`),
-//! the figures (`plot`) and the classification sensitivity (`sensitivity`).
+//! the figures (`plot`), the adaptive refinement of a contour (`refine`) and the classification sensitivity (`sensitivity`).
 
 pub mod folder;
 pub mod plot;
 pub mod point;
+pub mod refine;
 pub mod runner;
 pub mod sensitivity;
 pub mod slurm;

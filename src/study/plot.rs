@@ -328,6 +328,7 @@ pub fn diagram_svg(
     quantity: &str,
     title: &str,
     contour: Option<f64>,
+    refined: Option<&Refined>,
 ) -> String {
     let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
     for r in rows {
@@ -386,18 +387,60 @@ pub fn diagram_svg(
                 TOP + (1.0 - ys.fraction(py)) * plot_h,
             )
         };
-        for (a, b) in contour_segments(rows, x, y, level) {
+        // A refined map draws the dashed line on its coarse grid only (marching squares needs
+        // whole squares) and marks each refined crossing with its error.
+        let coarse: Vec<ResultRow> = match refined {
+            Some(r) => rows
+                .iter()
+                .filter(|row| r.on_coarse_grid(row))
+                .cloned()
+                .collect(),
+            None => rows.to_vec(),
+        };
+        for (a, b) in contour_segments(&coarse, x, y, level) {
             let ((x0, y0), (x1, y1)) = (to_px(a), to_px(b));
             let _ = writeln!(
                 out,
                 r##"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x1:.1}" y2="{y1:.1}" stroke="#c00" stroke-width="2" stroke-dasharray="6 4"/>"##
             );
         }
+        let legend = match refined {
+            Some(r) => {
+                for m in r.marks(x, y) {
+                    let (cx, cy) = to_px((m.x, m.y));
+                    if let Some(e) = m.error {
+                        let (a, b) = if m.along_x {
+                            (to_px((m.x - e, m.y)), to_px((m.x + e, m.y)))
+                        } else {
+                            (to_px((m.x, m.y - e)), to_px((m.x, m.y + e)))
+                        };
+                        let _ = writeln!(
+                            out,
+                            r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#c00" stroke-width="2"/>"##,
+                            a.0, a.1, b.0, b.1
+                        );
+                    }
+                    let _ = writeln!(
+                        out,
+                        r##"<rect x="{:.1}" y="{:.1}" width="6" height="6" fill="#c00"/>"##,
+                        cx - 3.0,
+                        cy - 3.0
+                    );
+                }
+                format!(
+                    "dashed: {} = {level} on the coarse grid; red squares: where the refined \
+                     lines cross it, bars ± one standard error from the seeds",
+                    r.quantity_label()
+                )
+            }
+            None => format!("dashed: f_hex + f_sq = {level}"),
+        };
         let _ = writeln!(
             out,
-            r##"<text x="{:.1}" y="{:.1}" fill="#c00">dashed: f_hex + f_sq = {level}</text>"##,
+            r##"<text x="{:.1}" y="{:.1}" fill="#c00">{}</text>"##,
             LEFT,
-            TOP + plot_h + 48.0
+            TOP + plot_h + 48.0,
+            escape(&legend)
         );
     }
     // Colour bar.
@@ -818,12 +861,113 @@ pub fn snapshot_panel_svg(
     out
 }
 
+/// What a diagram of a refined sweep (`swirl sweep --refine`) draws beside its points: the
+/// coarse grid's contour and the refined crossings.
+pub struct Refined {
+    pub spec: crate::study::refine::RefineSpec,
+    pub lattice: crate::study::refine::Lattice,
+    pub crossings: Vec<crate::study::refine::Crossing>,
+}
+
+/// A refined crossing in the plane of a diagram.
+pub struct Mark {
+    pub x: f64,
+    pub y: f64,
+    /// The crossing lies on a line along x (else along y); its error runs that way.
+    pub along_x: bool,
+    pub error: Option<f64>,
+}
+
+impl Refined {
+    /// The refinement of a sweep's results.
+    pub fn of(
+        spec: &crate::study::refine::RefineSpec,
+        lattice: &crate::study::refine::Lattice,
+        rows: &[ResultRow],
+    ) -> Refined {
+        use crate::study::refine::{crossings, Sample};
+        let samples: Vec<Sample> = rows
+            .iter()
+            .filter_map(|r| {
+                let coords = lattice
+                    .keys
+                    .iter()
+                    .map(|k| r.get(k))
+                    .collect::<Option<Vec<f64>>>()?;
+                Some(Sample {
+                    coords,
+                    seed: r.seed,
+                    value: spec.value_of(r.f_hex, r.f_sq),
+                })
+            })
+            .collect();
+        Refined {
+            crossings: crossings(spec, lattice, &samples),
+            spec: spec.clone(),
+            lattice: lattice.clone(),
+        }
+    }
+
+    fn on_coarse_grid(&self, row: &ResultRow) -> bool {
+        self.lattice
+            .keys
+            .iter()
+            .zip(&self.lattice.coarse)
+            .all(|(k, values)| row.get(k).is_some_and(|v| values.contains(&v)))
+    }
+
+    fn quantity_label(&self) -> &str {
+        match self.spec.quantity.as_str() {
+            "f_ordered" => "f_hex + f_sq",
+            q => q,
+        }
+    }
+
+    /// The crossings on the lines of the (x, y) plane, in its coordinates.
+    pub fn marks(&self, x: &str, y: &str) -> Vec<Mark> {
+        let axis_of = |key: &str| {
+            let path = crate::config::symbol(key).map_or(key, |s| s.key);
+            self.lattice
+                .keys
+                .iter()
+                .position(|k| crate::config::symbol(k).map_or(k.as_str(), |s| s.key) == path)
+        };
+        let (Some(ix), Some(iy)) = (axis_of(x), axis_of(y)) else {
+            return Vec::new();
+        };
+        self.crossings
+            .iter()
+            .filter(|c| c.axis == ix || c.axis == iy)
+            .map(|c| {
+                let mut at = c.lower.coords.clone();
+                at[c.axis] = c.position;
+                Mark {
+                    x: at[ix],
+                    y: at[iy],
+                    along_x: c.axis == ix,
+                    error: c.error,
+                }
+            })
+            .collect()
+    }
+}
+
 /// The figures of a curves, diagram or seeds sweep (snapshots need the point folders; the
 /// CLI draws them).
 pub fn figures(
     spec: &PlotSpec,
     rows: &[ResultRow],
     title: &str,
+) -> Result<Vec<FigureFile>, String> {
+    figures_refined(spec, rows, title, None)
+}
+
+/// [`figures`], with a refined sweep's crossings on its diagrams.
+pub fn figures_refined(
+    spec: &PlotSpec,
+    rows: &[ResultRow],
+    title: &str,
+    refined: Option<&Refined>,
 ) -> Result<Vec<FigureFile>, String> {
     let need = |what: &Option<String>, name: &str| {
         what.clone()
@@ -854,6 +998,7 @@ pub fn figures(
                         q,
                         &format!("{title}: {q}"),
                         spec.ordered_contour,
+                        refined,
                     )
                     .into_bytes(),
                 });

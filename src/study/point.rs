@@ -118,6 +118,12 @@ pub fn remaining_share(config: &Config, dir: &Path) -> f64 {
     }
 }
 
+/// The summary of the point in `dir` if it is finished for `config` (kept, or reclassified
+/// from its frames or order record), without writing anything; `None` if it has to run.
+pub fn finished(config: &Config, dir: &Path) -> Option<RunSummary> {
+    finished_summary(config, dir).map(|f| f.summary)
+}
+
 fn read_summary(dir: &Path) -> Option<RunSummary> {
     let text = fs::read_to_string(dir.join("summary.json")).ok()?;
     serde_json::from_str(&text).ok()

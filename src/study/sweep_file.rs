@@ -13,6 +13,7 @@
 //! key = "P"
 //! values = [20, 40, 60, 80, 100, 120, 140]
 //! quick = [20, 50, 80, 110, 140]   # the coarser values of --fidelity quick
+//! coarse = [20, 60, 100, 140]      # where --refine starts (default: values)
 //! [quick]
 //! cycles = 10                 # the protocol of --fidelity quick
 //! average_fraction = 0.5
@@ -20,6 +21,11 @@
 //! kind = "curves"             # curves | diagram | snapshots
 //! x = "P"
 //! series = "gamma_b"
+//! [refine]                    # swirl sweep --refine: along the contour (study::refine)
+//! quantity = "f_ordered"      # f_hex + f_sq; or f_hex, f_sq
+//! level = 0.25
+//! resolution = { P = 20 }     # bisect until neighbours are this close
+//! error = { P = 10 }          # then seeds until the crossing is known to this
 //! ```
 
 use crate::config::Config;
@@ -69,6 +75,9 @@ pub struct Axis {
     /// The values at quick fidelity (default: `values`).
     #[serde(default)]
     pub quick: Option<Vec<toml::Value>>,
+    /// The coarse grid `swirl sweep --refine` starts from (default: `values`).
+    #[serde(default)]
+    pub coarse: Option<Vec<toml::Value>>,
 }
 
 /// The protocol of `--fidelity quick`.
@@ -169,6 +178,9 @@ pub struct SweepFile {
     pub quick: QuickProtocol,
     #[serde(default)]
     pub plot: Option<PlotSpec>,
+    /// How `swirl sweep --refine` refines a contour from the coarse grid.
+    #[serde(default)]
+    pub refine: Option<crate::study::refine::RefineSpec>,
 }
 
 impl SweepFile {
@@ -194,7 +206,72 @@ impl SweepFile {
         if file.quick.cycles == 0 {
             return Err(format!("{origin}: quick.cycles must be at least 1"));
         }
+        if let Some(axis) = file
+            .vary
+            .iter()
+            .find(|a| a.coarse.as_ref().is_some_and(|c| c.is_empty()))
+        {
+            return Err(format!("{origin}: [[vary]] {}: no coarse values", axis.key));
+        }
+        if let Some(refine) = &file.refine {
+            let keys: Vec<&str> = file.vary.iter().map(|a| a.key.trim()).collect();
+            refine.check(&keys, origin)?;
+            if !file.points.is_empty() {
+                return Err(format!(
+                    "{origin}: [refine] refines along [[vary]] axes; a sweep with a `points` \
+                     list has no lines between its points to bisect"
+                ));
+            }
+            if file.seeds.is_empty() {
+                return Err(format!(
+                    "{origin}: [refine] needs `seeds` (the seeds of every point it adds, e.g. \
+                     seeds = [1]); the seeds it adds next to the contour follow them"
+                ));
+            }
+            file.lattice(origin)?;
+        }
         Ok(file)
+    }
+
+    /// The axes' keys and coarse values, for `--refine`; every value must be a number.
+    pub fn lattice(&self, origin: &str) -> Result<crate::study::refine::Lattice, String> {
+        let mut coarse = Vec::new();
+        for a in &self.vary {
+            let values = a.coarse.as_ref().unwrap_or(&a.values);
+            let mut numbers = Vec::new();
+            for v in values {
+                let x = match v {
+                    toml::Value::Integer(i) => *i as f64,
+                    toml::Value::Float(f) => *f,
+                    other => {
+                        return Err(format!(
+                            "{origin}: [[vary]] {}: --refine bisects between values, so they \
+                             must be numbers (found {other})",
+                            a.key
+                        ))
+                    }
+                };
+                numbers.push(x);
+            }
+            coarse.push(numbers);
+        }
+        Ok(crate::study::refine::Lattice {
+            keys: self.vary.iter().map(|a| a.key.trim().to_owned()).collect(),
+            coarse,
+        })
+    }
+
+    /// The coarse grid `swirl sweep --refine` starts from: the grid of [`plan`](Self::plan)
+    /// with each axis's `coarse` values.
+    pub fn coarse_plan(&self, fidelity: Fidelity) -> Plan {
+        let mut coarse = self.clone();
+        for a in &mut coarse.vary {
+            if let Some(c) = a.coarse.take() {
+                a.values = c;
+            }
+            a.quick = None;
+        }
+        coarse.plan(fidelity)
     }
 
     /// The grid at `fidelity`: the protocol settings, then the file's `[set]`, then each
@@ -273,6 +350,40 @@ pub struct Point {
 }
 
 impl Point {
+    /// The point at `index` of a grid, with the `common` settings and its `own` values; its
+    /// folder name is made of its own values.
+    pub fn new(index: usize, common: &[String], own: Vec<String>) -> Point {
+        let name: String = own
+            .join("_")
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || "=.-_".contains(c) {
+                    c
+                } else {
+                    '-'
+                }
+            })
+            .collect();
+        let mut sets = common.to_vec();
+        let count = own.len();
+        sets.extend(own);
+        Point {
+            own: count,
+            index,
+            name: if name.is_empty() {
+                "default".into()
+            } else {
+                name
+            },
+            sets,
+        }
+    }
+
+    /// The settings every point of its grid shares.
+    pub fn common_sets(&self) -> &[String] {
+        &self.sets[..self.sets.len() - self.own]
+    }
+
     pub fn own_sets(&self) -> &[String] {
         &self.sets[self.sets.len() - self.own..]
     }
@@ -314,32 +425,7 @@ impl Plan {
         let points = varied
             .into_iter()
             .enumerate()
-            .map(|(index, v)| {
-                let name: String = v
-                    .join("_")
-                    .chars()
-                    .map(|c| {
-                        if c.is_ascii_alphanumeric() || "=.-_".contains(c) {
-                            c
-                        } else {
-                            '-'
-                        }
-                    })
-                    .collect();
-                let mut sets = common.clone();
-                let own = v.len();
-                sets.extend(v);
-                Point {
-                    own,
-                    index,
-                    name: if name.is_empty() {
-                        "default".into()
-                    } else {
-                        name
-                    },
-                    sets,
-                }
-            })
+            .map(|(index, v)| Point::new(index, &common, v))
             .collect();
         Plan {
             title: title.to_owned(),

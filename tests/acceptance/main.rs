@@ -14,6 +14,7 @@ mod lammps;
 mod neighbors;
 mod order;
 mod pair_pass;
+mod refine;
 mod reliability;
 mod run;
 mod scenario;

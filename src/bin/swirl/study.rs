@@ -17,7 +17,7 @@ use swirl::study::point::{
 use swirl::study::{self, folder, Plan, SweepFile};
 
 /// The plan of a sweep command: from its file at its fidelity, or from --vary.
-fn sweep_plan(args: &SweepArgs) -> Result<(Plan, Option<SweepFile>), String> {
+pub(super) fn sweep_plan(args: &SweepArgs) -> Result<(Plan, Option<SweepFile>), String> {
     let (mut plan, file) = match &args.file {
         Some(path) => {
             let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -41,6 +41,9 @@ fn sweep_plan(args: &SweepArgs) -> Result<(Plan, Option<SweepFile>), String> {
 }
 
 pub fn sweep(args: SweepArgs) -> Result<(), String> {
+    if args.refine {
+        return super::refine::sweep_refined(&args);
+    }
     let (plan, file) = sweep_plan(&args)?;
     study::sweep::refuse_varied_sets(&plan, &args.config.set)?;
     // Every point's configuration is checked before any runs.
@@ -205,7 +208,7 @@ fn absolute(path: &Path) -> Result<PathBuf, String> {
 
 /// DIR/sweep.sbatch (`study::slurm`), for this very sweep command with `--shard` added by
 /// each array task.
-fn write_slurm_script(args: &SweepArgs, tasks: u64) -> Result<(), String> {
+pub(super) fn write_slurm_script(args: &SweepArgs, tasks: u64) -> Result<(), String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot find the swirl binary: {e}"))?;
     let out = absolute(&args.out)?;
     let mut words: Vec<String> = vec![exe.display().to_string(), "sweep".into()];
@@ -214,6 +217,9 @@ fn write_slurm_script(args: &SweepArgs, tasks: u64) -> Result<(), String> {
     }
     if let Some(f) = args.fidelity {
         words.push(format!("--fidelity={}", f.name()));
+    }
+    if args.refine {
+        words.push("--refine".into());
     }
     if let Some(c) = &args.config.config {
         words.push(format!("--config={}", absolute(c)?.display()));
