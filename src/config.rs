@@ -149,7 +149,7 @@ pub struct Numerics {
     /// A run stops as unhealthy when a pair or wall overlap exceeds this fraction of the
     /// contact's diameter: the contacts are too soft for the drive. The default,
     /// `(2 − √3)/2 ≈ 0.134`, is where pair-additive contacts stop describing disks
-    /// (`protocol::health::PAIR_ADDITIVE_OVERLAP`). A run also stops on an overlap its time
+    /// (`engine::contact::PAIR_ADDITIVE_OVERLAP`). A run also stops on an overlap its time
     /// step does not resolve, a non-finite value or a disk outside the container.
     pub max_overlap: f64,
     /// Accept an explicit `time_step` above `t_c/10` (otherwise an error).
@@ -259,6 +259,30 @@ pub struct Output {
     /// plays as an animation); 0 writes none. Frames are taken at the order samples, so the
     /// value must divide `protocol.samples_per_cycle`.
     pub trajectory_per_cycle: u64,
+    /// The frame of the positions and velocities in the extended XYZ snapshots and
+    /// trajectory: `lab` (the fixed frame the dynamics runs in; the container's centre moves
+    /// on its circle of radius A) or `container` (relative to the container's centre and
+    /// velocity: the pile stays in place, as the PNG snapshots show it). Every frame says
+    /// which in its comment line, and swirl reads either back into the lab frame.
+    pub frame: Frame,
+}
+
+/// The frame of written positions and velocities (`output.frame`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Frame {
+    #[default]
+    Lab,
+    Container,
+}
+
+impl Frame {
+    pub fn name(self) -> &'static str {
+        match self {
+            Frame::Lab => "lab",
+            Frame::Container => "container",
+        }
+    }
 }
 
 impl Default for Config {
@@ -354,7 +378,7 @@ impl Default for Numerics {
             time_step: None,
             steps_per_contact: 50.0,
             skin: 0.05,
-            max_overlap: crate::protocol::health::PAIR_ADDITIVE_OVERLAP,
+            max_overlap: crate::engine::contact::PAIR_ADDITIVE_OVERLAP,
             allow_large_time_step: false,
         }
     }
@@ -403,6 +427,7 @@ impl Default for Output {
             snapshot_cycles: vec![1, 5, 25],
             image_size: 800,
             trajectory_per_cycle: 0,
+            frame: Frame::Lab,
         }
     }
 }

@@ -704,6 +704,8 @@ fn is_run_file(name: &str) -> bool {
             | "trajectory.xyz"
             | "last-good-state.xyz"
             | "order-record.bin"
+            | "columns.md"
+            | "container.xyz"
     ) || (name.starts_with("snapshot-cycle-") && (name.ends_with(".xyz") || name.ends_with(".png")))
         || (name.starts_with("timeseries-") && name.ends_with(".svg"))
         || name.ends_with(".partial")
@@ -752,6 +754,10 @@ fn describe_outputs(dir: &Path) -> String {
         Some(match name {
             "summary.json" => "the run's results: f_hex, f_sq, extremes, checksum, configuration",
             "config.toml" => "the configuration, as `swirl run --config` reads it back",
+            "columns.md" => "what every column and field of these files is, with its unit",
+            "container.xyz" => {
+                "the container wall as a ring of markers (container frame, for OVITO)"
+            }
             "timeseries.csv" => {
                 "f_hex, f_sq, energies, contacts, bridges at every sample (`swirl plot` draws it)"
             }

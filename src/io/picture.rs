@@ -163,6 +163,7 @@ pub fn line_chart_png(
     x_label: &str,
     y_label: &str,
     series: &[(&str, Vec<(f64, f64)>)],
+    window: Option<(f64, f64)>,
 ) -> Result<Vec<u8>, String> {
     let (w, h) = (800u32, 500u32);
     let mut pixmap = Pixmap::new(w, h).ok_or("cannot allocate the chart")?;
@@ -199,6 +200,14 @@ pub fn line_chart_png(
         width: 1.0,
         ..Stroke::default()
     };
+    // The averaging window, shaded.
+    if let Some((a, b)) = window {
+        let (x0, x1) = (px(a.max(x_lo)), px(b.min(x_hi)));
+        if let Some(rect) = tiny_skia::Rect::from_ltrb(x0, top, x1, top + ph) {
+            paint.set_color_rgba8(153, 153, 153, 40);
+            pixmap.fill_rect(rect, &paint, Transform::identity(), None);
+        }
+    }
     // Frame, ticks and their labels (five intervals per axis).
     paint.set_color_rgba8(200, 200, 200, 255);
     for k in 0..=y_ticks.max(5) {

@@ -1,6 +1,7 @@
 //! Extended XYZ snapshots, as OVITO and ASE read and write them.
 
 use crate::analysis::order::{DiskOrder, OrderClass};
+use crate::config::Frame;
 use crate::engine::state::World;
 use crate::Vec2;
 use std::fmt::Write as _;
@@ -41,6 +42,10 @@ pub fn class_code(class: OrderClass) -> u8 {
     }
 }
 
+/// The units of every number of a frame, as its comment line's `units` key gives them.
+pub const UNITS: &str =
+    "length σ, mass m, time t0 = sqrt(σ/g), velocity sqrt(gσ), spin 1/t0 (σ = m = g = 1)";
+
 /// The `Properties` key of every frame swirl writes, named so that both OVITO and ASE read
 /// it right: `pos`; `velo` (3 components: OVITO's Velocity); `momenta` and `masses` (ASE
 /// derives `get_velocities()` from them and ignores `velo`); `omega`, the angular velocity as
@@ -54,34 +59,47 @@ radius:R:1:masses:R:1:q6:R:1:neighbors:I:1:class:I:1";
 /// id, position, velocity and momentum (z = 0), angular velocity (0, 0, spin), radius, mass,
 /// q6, neighbour count and class code. The comment line carries the time, the cycle `t/P`,
 /// the step, the container's centre and radius, and the meaning of the class codes.
-pub fn write_frame(world: &World, orders: &[DiskOrder]) -> String {
+///
+/// `frame` says whether positions and velocities are the lab frame's or relative to the
+/// container's centre and velocity; the comment line says which (`frame=lab`) and gives the
+/// container's lab-frame centre and velocity either way, and the units (σ = m = g = 1).
+pub fn write_frame(world: &World, orders: &[DiskOrder], frame: Frame) -> String {
     let d = &world.disks;
     let t = world.time();
-    let c = world.container.centre(t);
+    let (c, v_c) = world.container.motion(t);
+    let (shift, drift) = match frame {
+        Frame::Lab => (Vec2::zeros(), Vec2::zeros()),
+        Frame::Container => (c, v_c),
+    };
     let mut s = String::with_capacity(160 * (d.len() + 2));
     let _ = writeln!(s, "{}", d.len());
     let _ = writeln!(
         s,
-        "Properties={PROPERTIES} Time={t:.10} cycle={:.6} step={} \
-         container_centre=\"{:.10} {:.10}\" container_radius={} \
-         class_codes=\"0=disordered 1=hexagonal 2=square\" pbc=\"F F F\"",
+        "Properties={PROPERTIES} Time={t:.10} cycle={:.6} step={} frame={} \
+         container_centre=\"{:.12} {:.12}\" container_velocity=\"{:.12e} {:.12e}\" \
+         container_radius={} class_codes=\"0=disordered 1=hexagonal 2=square\" \
+         units=\"{UNITS}\" pbc=\"F F F\"",
         world.cycles(),
         world.step,
+        frame.name(),
         c.x,
         c.y,
+        v_c.x,
+        v_c.y,
         world.container.radius
     );
     for (i, o) in orders.iter().enumerate().take(d.len()) {
+        let (r, v) = (d.position[i] - shift, d.velocity[i] - drift);
         let _ = writeln!(
             s,
             "X {} {:.12} {:.12} 0 {:.12e} {:.12e} 0 {:.12e} {:.12e} 0 0 0 {:.12e} {} {} {:.8} {} {}",
             i + 1,
-            d.position[i].x,
-            d.position[i].y,
-            d.velocity[i].x,
-            d.velocity[i].y,
-            d.mass[i] * d.velocity[i].x,
-            d.mass[i] * d.velocity[i].y,
+            r.x,
+            r.y,
+            v.x,
+            v.y,
+            d.mass[i] * v.x,
+            d.mass[i] * v.y,
             d.spin[i],
             0.5 * d.diameter[i],
             d.mass[i],
@@ -205,6 +223,47 @@ pub fn read_frame(text: &str) -> Result<SnapshotDisks, XyzError> {
         .is_some_and(|l| l.velocity.is_some() || (l.momenta.is_some() && l.masses.is_some()));
     let has_spin = layout.as_ref().is_some_and(|l| l.spin.is_some());
     let container = container_of(comment);
+    // A container-frame file is read back into the lab frame the dynamics runs in.
+    match comment_value(comment, "frame").as_deref() {
+        None | Some("lab") => {}
+        Some("container") => {
+            let centre = container.map(|(c, _)| c).ok_or_else(|| {
+                err(
+                    2,
+                    "frame=container needs container_centre and container_radius".into(),
+                )
+            })?;
+            for r in &mut positions {
+                *r += centre;
+            }
+            if has_velocity {
+                let v_c = comment_value(comment, "container_velocity")
+                    .and_then(|v| {
+                        let xy: Vec<f64> = v
+                            .split_whitespace()
+                            .filter_map(|t| t.parse().ok())
+                            .collect();
+                        (xy.len() == 2).then(|| Vec2::new(xy[0], xy[1]))
+                    })
+                    .ok_or_else(|| {
+                        err(
+                            2,
+                            "frame=container with velocities needs container_velocity=\"vx vy\""
+                                .into(),
+                        )
+                    })?;
+                for v in &mut velocities {
+                    *v += v_c;
+                }
+            }
+        }
+        Some(other) => {
+            return Err(err(
+                2,
+                format!("frame={other}: expected `lab` or `container`"),
+            ))
+        }
+    }
     Ok(SnapshotDisks {
         positions,
         velocities: has_velocity.then_some(velocities),

@@ -26,13 +26,7 @@ impl std::fmt::Display for HealthProblem {
     }
 }
 
-/// The overlap at which pair-additive contacts stop describing disks, as a fraction of the
-/// contact's diameter: `(2 − √3)/2 ≈ 0.134`. The contact region of an overlap `δ` is a lens
-/// of half-width `a = sqrt(R δ − δ²/4)`; a disk's six close-packed neighbours touch it 60°
-/// apart, at points a chord `R` apart, and their lenses meet when `a = R/2`, that is at
-/// `δ = (2 − √3) R`. Beyond it one disk's material is counted in two contacts. The default
-/// of `numerics.max_overlap`.
-pub const PAIR_ADDITIVE_OVERLAP: f64 = 1.0 - 0.866_025_403_784_438_6;
+pub use crate::engine::contact::PAIR_ADDITIVE_OVERLAP;
 
 /// The largest `ω·dt` of one contact's stiffest mode that the health check lets pass:
 /// `2/√6 ≈ 0.816`. Velocity Verlet is stable for `ω·dt < 2`; a disk pressed by six

@@ -4,6 +4,8 @@
 //! | file | written |
 //! |---|---|
 //! | `config.toml` | at the start: the configuration, with t_c, dt and steps per cycle |
+//! | `columns.md` | at the start: every column and field of these files with its unit ([`COLUMNS_MD`]) |
+//! | `container.xyz` | at the start, with `output.frame = "container"`: the wall as a ring of markers |
 //! | `timeseries.csv` | every 2 s, at each checkpoint and at the end ([`SERIES_HEADER`]) |
 //! | `snapshot-cycle-NNNN.xyz` / `.png` | at the configured cycles and the last |
 //! | `frames.txt` | sweeps: positions at every sample of the averaging window |
@@ -126,6 +128,14 @@ pub fn run_in_folder(
         describe_config(&config).as_bytes(),
     )
     .map_err(io_err)?;
+    write_atomic(&out.join("columns.md"), COLUMNS_MD.as_bytes()).map_err(io_err)?;
+    if config.output.frame == crate::config::Frame::Container {
+        write_atomic(
+            &out.join("container.xyz"),
+            container_ring_xyz(config.system.container_radius).as_bytes(),
+        )
+        .map_err(io_err)?;
+    }
     let bar = if quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
@@ -183,8 +193,11 @@ pub fn run_in_folder(
         RunOutcome::Unhealthy { problem, last_good } => {
             let orders = OrderAnalysis::default().analyze(&last_good.disks.position, &config.order);
             let path = out.join("last-good-state.xyz");
-            write_atomic(&path, xyz::write_frame(&last_good, &orders).as_bytes())
-                .map_err(io_err)?;
+            write_atomic(
+                &path,
+                xyz::write_frame(&last_good, &orders, config.output.frame).as_bytes(),
+            )
+            .map_err(io_err)?;
             return Err(format!(
                 "the run stopped at {problem}. The last good state (step {}, the last sample \
                  before) is in {}",
@@ -218,6 +231,8 @@ pub struct FileSink {
     samples_per_cycle: u64,
     /// The state point in the paper's symbols, for the pictures' captions.
     label: String,
+    /// The frame of the XYZ files' positions and velocities (`output.frame`).
+    xyz_frame: crate::config::Frame,
 }
 
 /// The state point of `config` in the paper's symbols: `dry, N = 250, A = 7, P = 120, γ_b = 0.1, seed 1`.
@@ -270,6 +285,85 @@ pub fn trajectory_up_to(text: &str, step: u64) -> String {
 
 /// The columns of `timeseries.csv`. States are those of the sampled step; the four event
 /// columns count the events since the previous sample.
+/// `columns.md` of a run folder: what every column of `timeseries.csv`, every field of
+/// `summary.json` and every snapshot column is, with its unit, beside the files themselves.
+pub const COLUMNS_MD: &str = "# What the files of this run folder hold, with units
+
+Units: σ = m = g = 1 (disk diameter, disk mass, gravity). Time t0 = sqrt(σ/g), velocity
+sqrt(gσ), energy mgσ, spin 1/t0. P and t are in t0, A and R in σ. Positions and velocities
+are in the lab frame (the container's centre moves on a circle of radius A about the origin)
+unless the configuration says `output.frame = \"container\"`; every XYZ frame says which in
+its `frame` key.
+
+## timeseries.csv (one row per sample)
+| column | unit | what |
+|---|---|---|
+| step | 1 | time steps since the start |
+| time | t0 | t |
+| cycle | 1 | t/P, drive cycles |
+| f_hex, f_sq | 1 | fraction of disks classified hexagonal, square (the configuration's `[order]`) |
+| kinetic_energy | mgσ | translational kinetic energy Σ m v²/2, lab frame (mostly the container's carried motion) |
+| rotational_energy | mgσ | Σ I ω²/2 |
+| contacts, wall_contacts | 1 | disk pairs, disk–wall pairs in contact at this step |
+| bridges | 1 | capillary bridges at this step (wet disks) |
+| sliding, wall_sliding | 1 | of those contacts, the ones at the Coulomb limit |
+| contacts_made, contacts_broken, bridges_formed, bridges_ruptured | 1 | events since the previous sample |
+
+## summary.json
+| field | unit | what |
+|---|---|---|
+| config | | the whole configuration (as config.toml) |
+| time_step, contact_time | t0 | dt and the Hertz contact time t_c (dt = t_c / steps_per_contact) |
+| steps_per_cycle, steps, cycles, averaged_cycles, samples | 1 | counts; the averaging window is the last averaged_cycles cycles |
+| f_hex, f_sq | 1 | mean over the window, standard_error over per-cycle block means, blocks |
+| extremes.max_pair_overlap, extremes.max_wall_overlap | σ | the largest overlaps of the run |
+| extremes.max_disks_outside, max_contacts, max_bridges | 1 | the most at one step |
+| neighbor_rebuilds, lost_history | 1 | neighbour-list rebuilds; pair histories lost (must be 0) |
+| wall_time_seconds | s | wall-clock time of this machine |
+| ns_per_particle_step | ns | wall time per disk per step |
+| steps_per_second | 1/s | |
+| checksum | | SHA-256 of the final state: equal runs have equal checksums |
+
+## snapshot-cycle-NNNN.xyz (extended XYZ: OVITO, ASE)
+| column | unit | what |
+|---|---|---|
+| species | | X, a placeholder element |
+| id | 1 | disk number from 1 |
+| pos | σ | position (z = 0), in the frame its `frame` key names |
+| velo | sqrt(gσ) | velocity, same frame |
+| momenta | m sqrt(gσ) | m · velo |
+| omega | 1/t0 | angular velocity (0, 0, spin) |
+| radius, masses | σ, m | |
+| q6 | 1 | the bond-order parameter |
+| neighbors | 1 | neighbours within the cutoff |
+| class | 1 | 0 disordered, 1 hexagonal, 2 square |
+
+The comment line gives Time (t0), cycle (t/P), step, frame, container_centre (σ, lab frame),
+container_velocity (sqrt(gσ), lab frame) and container_radius (σ). With
+`output.frame = \"container\"` the run also writes container.xyz, a ring of markers on the
+wall in that frame: load it in OVITO beside the snapshots to see the container.
+";
+
+/// `container.xyz`: a ring of marker particles on the container's wall, in the container's
+/// frame (centre at the origin), for OVITO beside container-frame snapshots.
+pub fn container_ring_xyz(radius: f64) -> String {
+    // About one marker per σ of circumference, each a tenth of σ across.
+    let n = (2.0 * std::f64::consts::PI * radius).ceil() as usize;
+    let mut text = format!(
+        "{n}\nProperties=species:S:1:pos:R:3:radius:R:1 frame=container \
+         container_radius={radius} pbc=\"F F F\"\n"
+    );
+    for k in 0..n {
+        let phi = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+        text.push_str(&format!(
+            "W {:.6} {:.6} 0 0.05\n",
+            radius * phi.cos(),
+            radius * phi.sin()
+        ));
+    }
+    text
+}
+
 pub const SERIES_HEADER: &str = "step,time,cycle,f_hex,f_sq,kinetic_energy,rotational_energy,\
 contacts,wall_contacts,bridges,sliding,wall_sliding,contacts_made,contacts_broken,\
 bridges_formed,bridges_ruptured";
@@ -305,6 +399,7 @@ impl FileSink {
             rows: samples.iter().map(series_row).collect(),
             last_write: std::time::Instant::now(),
             image_size: config.output.image_size,
+            xyz_frame: config.output.frame,
             container: config.container(),
             time_step: config.time_step(),
             steps_per_cycle: config.steps_per_cycle(),
@@ -393,7 +488,7 @@ impl Observer for FileSink {
     ) -> std::io::Result<()> {
         match &mut self.trajectory {
             Some((file, every)) if (index % self.samples_per_cycle + 1).is_multiple_of(*every) => {
-                file.write_all(xyz::write_frame(world, orders).as_bytes())
+                file.write_all(xyz::write_frame(world, orders, self.xyz_frame).as_bytes())
                     .map_err(|e| naming(&self.dir.join(TRAJECTORY), e))
             }
             _ => Ok(()),
@@ -412,8 +507,11 @@ impl Observer for FileSink {
     fn snapshot(&mut self, cycle: u64, world: &World, orders: &[DiskOrder]) -> std::io::Result<()> {
         let stem = self.dir.join(format!("snapshot-cycle-{cycle:04}"));
         let path = stem.with_extension("xyz");
-        write_atomic(&path, xyz::write_frame(world, orders).as_bytes())
-            .map_err(|e| naming(&path, e))?;
+        write_atomic(
+            &path,
+            xyz::write_frame(world, orders, self.xyz_frame).as_bytes(),
+        )
+        .map_err(|e| naming(&path, e))?;
         let f = crate::analysis::order::fractions(orders);
         let caption = picture::Caption {
             lines: vec![

@@ -229,20 +229,13 @@ pub fn plot_folder(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, Strin
         ));
     }
     if !dir.join("sweep.toml").exists() {
-        return Err(if dir.join("sweep.json").exists() {
-            format!(
-                "{}: this sweep was made with --vary, so it has no sweep file and no figure \
-                 recipe; its numbers are in {}, and a sweep file (validation/paper/*.toml) \
-                 with a [plot] section makes a sweep that `swirl plot` can draw",
-                dir.display(),
-                dir.join("results.csv").display()
-            )
-        } else {
-            format!(
-                "{}: neither a sweep folder (sweep.toml) nor a run folder (timeseries.csv)",
-                dir.display()
-            )
-        });
+        if dir.join("plan.json").exists() {
+            return plot_vary_sweep(dir, out);
+        }
+        return Err(format!(
+            "{}: neither a sweep folder (sweep.toml) nor a run folder (timeseries.csv)",
+            dir.display()
+        ));
     }
     let file = read_sweep_file(dir)?;
     let spec = file.plot.clone().ok_or_else(|| {
@@ -275,6 +268,73 @@ pub fn plot_folder(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, Strin
     }
     let mut written = Vec::new();
     for f in &files {
+        let path = out.join(&f.name);
+        write_atomic(&path, &f.contents).map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// The figures of a sweep made with `--vary` (no sweep file, no [plot] section), drawn by
+/// its varied keys: f_hex and f_sq against the last key, one curve per value of the other.
+fn plot_vary_sweep(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> {
+    let plan = read_plan(dir)?;
+    let mut keys: Vec<String> = Vec::new();
+    for p in &plan.points {
+        for s in p.own_sets() {
+            let key = s.split_once('=').map_or(s.as_str(), |(k, _)| k).trim();
+            if key != "seed" && !keys.iter().any(|k| k == key) {
+                keys.push(key.to_owned());
+            }
+        }
+    }
+    let rows = read_results(dir)?;
+    if rows.is_empty() {
+        return Err(format!(
+            "{}: no finished points to draw",
+            dir.join("results.csv").display()
+        ));
+    }
+    if let Some(k) = keys.iter().find(|k| rows[0].get(k).is_none()) {
+        return Err(format!(
+            "{}: the sweep varies `{k}`, which results.csv has no column for; the numbers are \
+             in {}, and a sweep file with a [plot] section can draw it",
+            dir.display(),
+            dir.join("results.csv").display()
+        ));
+    }
+    let (x, series) = match keys.as_slice() {
+        [] => {
+            return Err(format!(
+                "{}: the sweep varies nothing but seeds; `swirl plot` needs a varied key",
+                dir.display()
+            ))
+        }
+        [x] => (x.clone(), "N".to_owned()),
+        [series, x] => (x.clone(), series.clone()),
+        _ => {
+            return Err(format!(
+                "{}: the sweep varies {} keys ({}); `swirl plot` draws one or two, so a sweep \
+                 file with a [plot] section is needed to say which go on the axes",
+                dir.display(),
+                keys.len(),
+                keys.join(", ")
+            ))
+        }
+    };
+    let spec = PlotSpec {
+        kind: crate::study::PlotKind::Curves,
+        x: Some(x),
+        y: None,
+        series: Some(series),
+        quantities: vec!["f_hex".into(), "f_sq".into()],
+        cycles: Vec::new(),
+        ordered_contour: None,
+    };
+    let out = out.map_or_else(|| dir.to_path_buf(), Path::to_path_buf);
+    fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut written = Vec::new();
+    for f in crate::study::plot::figures(&spec, &rows, &plan.title)? {
         let path = out.join(&f.name);
         write_atomic(&path, &f.contents).map_err(|e| format!("{}: {e}", path.display()))?;
         written.push(path);
@@ -433,13 +493,24 @@ pub fn plot_run(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> 
     if rows.is_empty() {
         return Err(format!("{}: no samples yet", path.display()));
     }
-    let subtitle = fs::read_to_string(dir.join("config.toml"))
+    let config = fs::read_to_string(dir.join("config.toml"))
         .ok()
-        .and_then(|t| Config::from_toml(&t, "config.toml").ok())
-        .map_or_else(String::new, |c| {
-            crate::protocol::run_folder::state_point_label(&c)
-        });
-    let name = dir.display().to_string();
+        .and_then(|t| Config::from_toml(&t, "config.toml").ok());
+    let state = config
+        .as_ref()
+        .map_or_else(String::new, crate::protocol::run_folder::state_point_label);
+    // The averaging window: the last cycles of the configured run, shaded on the figures.
+    let window = config.as_ref().map(|c| {
+        let end = c.protocol.cycles as f64;
+        (end - crate::protocol::run::averaged_cycles(c) as f64, end)
+    });
+    let subtitle = match window {
+        Some((a, b)) => format!(
+            "{}; shaded: the averaging window, t/P from {a} to {b}; t0 = sqrt(σ/g)",
+            dir.display()
+        ),
+        None => dir.display().to_string(),
+    };
     let figures = [
         (
             "timeseries-order.svg",
@@ -453,7 +524,7 @@ pub fn plot_run(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> 
                 ("kinetic_energy", "translational"),
                 ("rotational_energy", "rotational"),
             ],
-            "kinetic energy",
+            "kinetic energy / mgσ (lab frame)",
             "kinetic energy",
         ),
         (
@@ -480,13 +551,18 @@ pub fn plot_run(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> 
                 column(q).map(|c| (*label, rows.iter().map(|r| (r[cycle], r[c])).collect()))
             })
             .collect();
-        let title = format!("Run {name}: {what} against t/P");
-        let svg = crate::study::plot::timeseries_svg(&series, y_label, &title, &subtitle);
+        let title = if state.is_empty() {
+            format!("{what} against t/P")
+        } else {
+            format!("{state}: {what} against t/P")
+        };
+        let svg = crate::study::plot::timeseries_svg(&series, y_label, &title, &subtitle, window);
         let path = out.join(file);
         write_atomic(&path, svg.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
         written.push(path);
         // The same figure as a picture.
-        let png = crate::io::picture::line_chart_png(&title, &subtitle, "t/P", y_label, &series)?;
+        let png =
+            crate::io::picture::line_chart_png(&title, &subtitle, "t/P", y_label, &series, window)?;
         let path = out.join(file.replace(".svg", ".png"));
         write_atomic(&path, &png).map_err(|e| format!("{}: {e}", path.display()))?;
         written.push(path);

@@ -1040,6 +1040,7 @@ pub fn timeseries_svg(
     y_label: &str,
     title: &str,
     subtitle: &str,
+    window: Option<(f64, f64)>,
 ) -> String {
     let points = || series.iter().flat_map(|(_, p)| p.iter());
     let xs = Scale::of(points().map(|p| p.0));
@@ -1055,6 +1056,16 @@ pub fn timeseries_svg(
     let (plot_w, plot_h) = frame(&mut out, title, subtitle, Some(&xs), &ys, "t/P", y_label);
     let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
     let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
+    if let Some((a, b)) = window {
+        let (x0, x1) = (px(a.max(xs.lo)), px(b.min(xs.hi)));
+        if x1 > x0 {
+            let _ = writeln!(
+                out,
+                r##"<rect x="{x0:.1}" y="{TOP:.1}" width="{:.1}" height="{plot_h:.1}" fill="#999" fill-opacity="0.15"/>"##,
+                x1 - x0
+            );
+        }
+    }
     for (k, (label, pts)) in series.iter().enumerate() {
         let colour = svg::colour(k);
         let line: Vec<String> = pts

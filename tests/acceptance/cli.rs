@@ -269,7 +269,7 @@ fn each_message_a_newcomer_met_says_what_is_wrong_and_how_to_say_it() {
 }
 
 #[test]
-fn plot_draws_a_run_folder_and_explains_a_vary_sweep() {
+fn plot_draws_a_run_folder_and_a_vary_sweep() {
     let dir = std::env::temp_dir().join(format!("swirl-plot-run-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let run = dir.join("run");
@@ -314,12 +314,17 @@ fn plot_draws_a_run_folder_and_explains_a_vary_sweep() {
         sweep.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Drawn by its varied key: f_hex and f_sq against P.
     let o = swirl(&["plot", sweep.to_str().unwrap()]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        !o.status.success() && err.contains("made with --vary"),
-        "{err}"
-    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in ["f_hex.svg", "f_sq.svg"] {
+        let svg = std::fs::read_to_string(sweep.join(name)).unwrap();
+        assert!(svg.contains("P / t0"), "{name}: no P axis");
+    }
+    // The averaging window is shaded on the run's time series, and says where it is.
+    let svg = std::fs::read_to_string(run.join("timeseries-order.svg")).unwrap();
+    assert!(svg.contains("fill-opacity=\"0.15\""), "no shaded window");
+    assert!(svg.contains("averaging window, t/P from "), "{svg}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

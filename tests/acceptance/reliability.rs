@@ -137,7 +137,7 @@ fn valid_xyz_text() -> String {
     let world = config.world(disks);
     let orders = swirl::analysis::order::OrderAnalysis::default()
         .analyze(&world.disks.position, &config.order);
-    xyz::write_frame(&world, &orders)
+    xyz::write_frame(&world, &orders, swirl::config::Frame::Lab)
 }
 
 /// Mutations of a valid text: delete, insert or replace a run of characters.

@@ -4,7 +4,7 @@
 use crate::common;
 
 use swirl::analysis::order::OrderAnalysis;
-use swirl::config::Config;
+use swirl::config::{Config, Frame};
 use swirl::io::xyz::{read_frame, write_frame};
 
 /// The default disks 2000 steps into a fast drive (P = 10), so that they move and spin, with
@@ -24,9 +24,53 @@ fn moving_state() -> (
 }
 
 #[test]
+fn container_frame_files_say_so_and_read_back_into_the_lab_frame() {
+    let (world, orders) = moving_state();
+    let lab = write_frame(&world, &orders, Frame::Lab);
+    let relative = write_frame(&world, &orders, Frame::Container);
+    assert!(lab.lines().nth(1).unwrap().contains(" frame=lab "));
+    assert!(relative
+        .lines()
+        .nth(1)
+        .unwrap()
+        .contains(" frame=container "));
+    assert!(lab.lines().nth(1).unwrap().contains("units=\""));
+    // In the container's frame every disk lies inside the wall's radius about the origin.
+    let (centre, v_c) = world.container.motion(world.time());
+    let first: Vec<f64> = relative
+        .lines()
+        .nth(2)
+        .unwrap()
+        .split_whitespace()
+        .skip(2)
+        .take(2)
+        .map(|t| t.parse().unwrap())
+        .collect();
+    let r0 = world.disks.position[0] - centre;
+    assert!((first[0] - r0.x).abs() < 1e-11 && (first[1] - r0.y).abs() < 1e-11);
+    let (a, b) = (read_frame(&lab).unwrap(), read_frame(&relative).unwrap());
+    for i in 0..world.disks.len() {
+        // Positions and the centre are written with 12 decimals (5e-13 of rounding each),
+        // velocities with 13 significant digits: 2e-11 bounds the sum with room to spare.
+        assert!((a.positions[i] - b.positions[i]).norm() < 2e-11, "disk {i}");
+        let (va, vb) = (
+            a.velocities.as_ref().unwrap()[i],
+            b.velocities.as_ref().unwrap()[i],
+        );
+        let scale = world.disks.velocity[i].norm() + v_c.norm();
+        assert!((va - vb).norm() <= 2e-11 * scale.max(1e-3), "disk {i}");
+    }
+    // A frame with an unknown frame name is refused on its comment line.
+    let bad = relative.replacen("frame=container", "frame=rotating", 1);
+    let e = read_frame(&bad).unwrap_err();
+    assert_eq!(e.line, 2);
+    assert!(e.message.contains("rotating"), "{}", e.message);
+}
+
+#[test]
 fn written_frames_read_back_positions_velocities_and_spins() {
     let (world, orders) = moving_state();
-    let text = write_frame(&world, &orders);
+    let text = write_frame(&world, &orders, Frame::Lab);
     let back = read_frame(&text).unwrap();
     assert_eq!(back.positions.len(), 250);
     for i in 0..250 {
@@ -136,7 +180,7 @@ fn ase_reads_positions_velocities_spins_and_radii_of_a_snapshot() {
     let dir = std::env::temp_dir().join(format!("swirl-ase-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("snapshot.xyz");
-    std::fs::write(&path, write_frame(&world, &orders)).unwrap();
+    std::fs::write(&path, write_frame(&world, &orders, Frame::Lab)).unwrap();
     let Some(printed) = read_with_ase(&path) else {
         return;
     };

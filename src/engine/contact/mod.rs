@@ -14,6 +14,15 @@
 //! [`ContactModel::evaluate`]; the scalar pair law, the wall and the pair pass all call that
 //! one function.
 
+/// The overlap at which pair-additive contacts stop describing disks, as a fraction of the
+/// contact's diameter: `(2 − √3)/2 ≈ 0.134`. The contact region of an overlap `δ` is a lens
+/// of half-width `a = sqrt(R δ − δ²/4)`; a disk's six close-packed neighbours touch it 60°
+/// apart, at points a chord `R` apart, and their lenses meet when `a = R/2`, that is at
+/// `δ = (2 − √3) R`. Beyond it one disk's material is counted in two contacts. The default
+/// of `numerics.max_overlap`; a property of the contact geometry, so it lives below both the
+/// configuration and the health check that use it.
+pub const PAIR_ADDITIVE_OVERLAP: f64 = 1.0 - 0.866_025_403_784_438_6;
+
 pub mod bridge;
 pub mod drag;
 pub mod model;
