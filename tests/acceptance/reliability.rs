@@ -561,6 +561,14 @@ fn check_files_complete(dir: &Path) {
                 let text = String::from_utf8(bytes).unwrap();
                 Config::from_toml(&text, &name).unwrap();
             }
+            Some("md") => {
+                // The folder's description of its files: written whole, the same every run.
+                assert_eq!(
+                    String::from_utf8(bytes).unwrap(),
+                    swirl::protocol::run_folder::COLUMNS_MD,
+                    "{name}"
+                );
+            }
             _ => panic!("unexpected file {name}"),
         }
     }
