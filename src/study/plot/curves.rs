@@ -1,0 +1,114 @@
+//! Curves: a quantity against x, one line per value of a series, with error bars.
+
+use super::*;
+
+/// One curve point: the mean, and its error bar (half-width).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvePoint {
+    pub x: f64,
+    pub y: f64,
+    pub error: Option<f64>,
+}
+
+/// Lines of `quantity` against `x`, one per value of `series`, with error bars.
+pub fn curves_svg(
+    rows: &[ResultRow],
+    x: &str,
+    series: &str,
+    quantity: &str,
+    title: &str,
+) -> String {
+    let mut groups: BTreeMap<i64, (f64, BTreeMap<i64, Vec<&ResultRow>>)> = BTreeMap::new();
+    for r in rows {
+        let (Some(s), Some(xv)) = (r.get(series), r.get(x)) else {
+            continue;
+        };
+        let key = (s * 1e6).round() as i64;
+        groups
+            .entry(key)
+            .or_insert_with(|| (s, BTreeMap::new()))
+            .1
+            .entry((xv * 1e6).round() as i64)
+            .or_default()
+            .push(r);
+    }
+    let curves: Vec<(f64, Vec<CurvePoint>)> = groups
+        .values()
+        .map(|(s, cells)| {
+            let points = cells
+                .values()
+                .map(|cell_rows| {
+                    let (y, error) = cell(cell_rows, quantity);
+                    CurvePoint {
+                        x: cell_rows[0].get(x).unwrap_or(f64::NAN),
+                        y,
+                        error,
+                    }
+                })
+                .collect();
+            (*s, points)
+        })
+        .collect();
+    let xs = Scale::of(curves.iter().flat_map(|c| c.1.iter().map(|p| p.x)));
+    let top = curves
+        .iter()
+        .flat_map(|c| c.1.iter().map(|p| p.y + p.error.unwrap_or(0.0)))
+        .fold(0.0f64, f64::max);
+    let ys = Scale {
+        lo: 0.0,
+        hi: (top * 1.1).clamp(0.1, 1.05),
+    };
+    let mut out = String::new();
+    let (plot_w, plot_h) = frame(
+        &mut out,
+        title,
+        &fidelity_line(rows),
+        Some(&xs),
+        &ys,
+        key_label(x),
+        key_label(quantity),
+    );
+    let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
+    let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
+    for (k, (s, points)) in curves.iter().enumerate() {
+        let colour = svg::colour(k);
+        let line: Vec<String> = points
+            .iter()
+            .map(|p| format!("{:.1},{:.1}", px(p.x), py(p.y)))
+            .collect();
+        let _ = writeln!(
+            out,
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.5"/>"#,
+            line.join(" ")
+        );
+        for p in points {
+            if let Some(e) = p.error {
+                let _ = writeln!(
+                    out,
+                    r#"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="{colour}"/><line x1="{3:.1}" y1="{1:.1}" x2="{4:.1}" y2="{1:.1}" stroke="{colour}"/><line x1="{3:.1}" y1="{2:.1}" x2="{4:.1}" y2="{2:.1}" stroke="{colour}"/>"#,
+                    px(p.x),
+                    py(p.y - e),
+                    py(p.y + e),
+                    px(p.x) - 3.0,
+                    px(p.x) + 3.0
+                );
+            }
+            let _ = writeln!(
+                out,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{colour}"/>"#,
+                px(p.x),
+                py(p.y)
+            );
+        }
+        let label = format!("{} = {}", escape(key_label(series)), tick_label(*s));
+        line_legend(&mut out, k, colour, &label);
+    }
+    let _ = writeln!(
+        out,
+        r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#555">error bars: 1 s.e.</text>"##,
+        WIDTH - RIGHT + 12.0,
+        TOP + 18.0 * curves.len() as f64 + 24.0
+    );
+    svg::close(&mut out);
+    out
+}

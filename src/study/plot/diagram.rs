@@ -1,0 +1,356 @@
+//! (P, A) diagrams: one coloured disk per state point, the paper's dashed contour, and a
+//! refined sweep's crossings.
+
+use super::*;
+
+/// A colour for a fraction in [0, 1]: light yellow (0) through green and blue to dark
+/// purple (1), close to viridis read backwards.
+pub fn colour_of(v: f64) -> String {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (0.0, [253.0, 231.0, 37.0]),
+        (0.25, [94.0, 201.0, 98.0]),
+        (0.5, [33.0, 145.0, 140.0]),
+        (0.75, [59.0, 82.0, 139.0]),
+        (1.0, [68.0, 1.0, 84.0]),
+    ];
+    let v = if v.is_finite() {
+        v.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let k = STOPS.iter().rposition(|s| s.0 <= v).unwrap_or(0).min(3);
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let t = (v - a.0) / (b.0 - a.0);
+    let c: Vec<u8> = (0..3)
+        .map(|i| (a.1[i] + t * (b.1[i] - a.1[i])).round() as u8)
+        .collect();
+    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+}
+
+/// The (x, y) plane with one coloured disk per state point (seed means), its value
+/// written inside, and a colour bar from 0 to 1.
+/// With `contour`, a dashed line where the ordered fraction `f_hex + f_sq` (seed means)
+/// crosses that value ([`contour_segments`]).
+pub fn diagram_svg(
+    rows: &[ResultRow],
+    x: &str,
+    y: &str,
+    quantity: &str,
+    title: &str,
+    contour: Option<f64>,
+    refined: Option<&Refined>,
+) -> String {
+    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
+    for r in rows {
+        if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
+            cells
+                .entry(((xv * 1e6).round() as i64, (yv * 1e6).round() as i64))
+                .or_default()
+                .push(r);
+        }
+    }
+    let xs = Scale::of(rows.iter().filter_map(|r| r.get(x)));
+    let ys = Scale::of(rows.iter().filter_map(|r| r.get(y)));
+    let mut out = String::new();
+    let (plot_w, plot_h) = frame(
+        &mut out,
+        title,
+        &fidelity_line(rows),
+        Some(&xs),
+        &ys,
+        key_label(x),
+        key_label(y),
+    );
+    let distinct = |f: &dyn Fn(&(i64, i64)) -> i64| {
+        let mut v: Vec<i64> = cells.keys().map(f).collect();
+        v.sort_unstable();
+        v.dedup();
+        v.len().max(1) as f64
+    };
+    let nx = distinct(&|k| k.0);
+    let ny = distinct(&|k| k.1);
+    let radius = (0.42 * (plot_w / nx).min(plot_h / ny)).clamp(4.0, 22.0);
+    for cell_rows in cells.values() {
+        let (v, _) = cell(cell_rows, quantity);
+        let cx = LEFT + xs.fraction(cell_rows[0].get(x).unwrap_or(0.0)) * plot_w;
+        let cy = TOP + (1.0 - ys.fraction(cell_rows[0].get(y).unwrap_or(0.0))) * plot_h;
+        let text_colour = if v > 0.45 { "white" } else { "black" };
+        let _ = writeln!(
+            out,
+            r##"<circle cx="{cx:.1}" cy="{cy:.1}" r="{radius:.1}" fill="{}" stroke="#444" stroke-width="0.6"/>"##,
+            colour_of(v)
+        );
+        if radius >= 11.0 {
+            let _ = writeln!(
+                out,
+                r#"<text x="{cx:.1}" y="{:.1}" text-anchor="middle" font-size="{:.0}" fill="{text_colour}">{}</text>"#,
+                cy + 3.5,
+                (radius * 0.55).min(11.0),
+                format!("{v:.2}").trim_start_matches('0')
+            );
+        }
+    }
+    if let Some(level) = contour {
+        let to_px = |(px, py): (f64, f64)| {
+            (
+                LEFT + xs.fraction(px) * plot_w,
+                TOP + (1.0 - ys.fraction(py)) * plot_h,
+            )
+        };
+        // A refined map draws the dashed line on its coarse grid only (marching squares needs
+        // whole squares) and marks each refined crossing with its error.
+        let coarse: Vec<ResultRow> = match refined {
+            Some(r) => rows
+                .iter()
+                .filter(|row| r.on_coarse_grid(row))
+                .cloned()
+                .collect(),
+            None => rows.to_vec(),
+        };
+        for (a, b) in contour_segments(&coarse, x, y, level) {
+            let ((x0, y0), (x1, y1)) = (to_px(a), to_px(b));
+            let _ = writeln!(
+                out,
+                r##"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x1:.1}" y2="{y1:.1}" stroke="#c00" stroke-width="2" stroke-dasharray="6 4"/>"##
+            );
+        }
+        let legend = match refined {
+            Some(r) => {
+                for m in r.marks(x, y) {
+                    let (cx, cy) = to_px((m.x, m.y));
+                    if let Some(e) = m.error {
+                        let (a, b) = if m.along_x {
+                            (to_px((m.x - e, m.y)), to_px((m.x + e, m.y)))
+                        } else {
+                            (to_px((m.x, m.y - e)), to_px((m.x, m.y + e)))
+                        };
+                        let _ = writeln!(
+                            out,
+                            r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#c00" stroke-width="2"/>"##,
+                            a.0, a.1, b.0, b.1
+                        );
+                    }
+                    let _ = writeln!(
+                        out,
+                        r##"<rect x="{:.1}" y="{:.1}" width="6" height="6" fill="#c00"/>"##,
+                        cx - 3.0,
+                        cy - 3.0
+                    );
+                }
+                format!(
+                    "dashed: {} = {level} on the coarse grid; red squares: where the refined \
+                     lines cross it, bars ± one standard error from the seeds",
+                    r.quantity_label()
+                )
+            }
+            None => format!("dashed: f_hex + f_sq = {level}"),
+        };
+        let _ = writeln!(
+            out,
+            r##"<text x="{:.1}" y="{:.1}" fill="#c00">{}</text>"##,
+            LEFT,
+            TOP + plot_h + 48.0,
+            escape(&legend)
+        );
+    }
+    // Colour bar.
+    let bx = WIDTH - RIGHT + 30.0;
+    let steps = 50;
+    for i in 0..steps {
+        let v0 = i as f64 / steps as f64;
+        let h = plot_h / steps as f64;
+        let _ = writeln!(
+            out,
+            r#"<rect x="{bx:.1}" y="{:.2}" width="18" height="{:.2}" fill="{}"/>"#,
+            TOP + plot_h - (i + 1) as f64 * h,
+            h + 0.3,
+            colour_of(v0 + 0.5 / steps as f64)
+        );
+    }
+    for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+        let _ = writeln!(
+            out,
+            r#"<text x="{:.1}" y="{:.1}">{}</text>"#,
+            bx + 24.0,
+            TOP + plot_h * (1.0 - t) + 4.0,
+            tick_label(t)
+        );
+    }
+    let _ = writeln!(
+        out,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+        bx + 9.0,
+        TOP - 8.0,
+        escape(key_label(quantity))
+    );
+    svg::close(&mut out);
+    out
+}
+
+/// The segments of the line where the ordered fraction `f_hex + f_sq` (seed means) equals
+/// `level`, by marching squares on the grid of distinct x and y values with linear
+/// interpolation along the cell edges; squares with a missing corner are skipped, and a
+/// saddle is resolved by the mean of its four corners. In data coordinates.
+pub fn contour_segments(
+    rows: &[ResultRow],
+    x: &str,
+    y: &str,
+    level: f64,
+) -> Vec<((f64, f64), (f64, f64))> {
+    let key = |v: f64| (v * 1e6).round() as i64;
+    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
+    for r in rows {
+        if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
+            cells.entry((key(xv), key(yv))).or_default().push(r);
+        }
+    }
+    let distinct = |f: &dyn Fn(&ResultRow) -> Option<f64>| {
+        let mut v: Vec<f64> = rows.iter().filter_map(f).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| key(*a) == key(*b));
+        v
+    };
+    let xv = distinct(&|r| r.get(x));
+    let yv = distinct(&|r| r.get(y));
+    let value = |i: usize, j: usize| {
+        cells
+            .get(&(key(xv[i]), key(yv[j])))
+            .map(|c| cell(c, "f_ordered").0)
+    };
+    let mut segments = Vec::new();
+    for i in 0..xv.len().saturating_sub(1) {
+        for j in 0..yv.len().saturating_sub(1) {
+            // Corners counter-clockwise from the lower left.
+            let corners = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            let Some(z) = corners
+                .iter()
+                .map(|&(a, b)| value(a, b))
+                .collect::<Option<Vec<f64>>>()
+            else {
+                continue;
+            };
+            let at = |k: usize| (xv[corners[k].0], yv[corners[k].1]);
+            // Where each edge k (corner k to k+1) crosses the level, if it does.
+            let crossing = |k: usize| {
+                let (a, b) = (k, (k + 1) % 4);
+                let above = |v: f64| v >= level;
+                if above(z[a]) == above(z[b]) {
+                    return None;
+                }
+                let t = (level - z[a]) / (z[b] - z[a]);
+                let (pa, pb) = (at(a), at(b));
+                Some((pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1)))
+            };
+            let points: Vec<(usize, (f64, f64))> =
+                (0..4).filter_map(|k| crossing(k).map(|p| (k, p))).collect();
+            match points.len() {
+                2 => segments.push((points[0].1, points[1].1)),
+                4 => {
+                    // Saddle: the centre's side decides which edges pair up.
+                    let centre_above = z.iter().sum::<f64>() / 4.0 >= level;
+                    let corner0_above = z[0] >= level;
+                    if centre_above == corner0_above {
+                        segments.push((points[0].1, points[1].1));
+                        segments.push((points[2].1, points[3].1));
+                    } else {
+                        segments.push((points[0].1, points[3].1));
+                        segments.push((points[1].1, points[2].1));
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    segments
+}
+
+/// What a diagram of a refined sweep (`swirl sweep --refine`) draws beside its points: the
+/// coarse grid's contour and the refined crossings.
+pub struct Refined {
+    pub spec: crate::study::refine::RefineSpec,
+    pub lattice: crate::study::refine::Lattice,
+    pub crossings: Vec<crate::study::refine::Crossing>,
+}
+
+/// A refined crossing in the plane of a diagram.
+pub struct Mark {
+    pub x: f64,
+    pub y: f64,
+    /// The crossing lies on a line along x (else along y); its error runs that way.
+    pub along_x: bool,
+    pub error: Option<f64>,
+}
+
+impl Refined {
+    /// The refinement of a sweep's results.
+    pub fn of(
+        spec: &crate::study::refine::RefineSpec,
+        lattice: &crate::study::refine::Lattice,
+        rows: &[ResultRow],
+    ) -> Refined {
+        use crate::study::refine::{crossings, Sample};
+        let samples: Vec<Sample> = rows
+            .iter()
+            .filter_map(|r| {
+                let coords = lattice
+                    .keys
+                    .iter()
+                    .map(|k| r.get(k))
+                    .collect::<Option<Vec<f64>>>()?;
+                Some(Sample {
+                    coords,
+                    seed: r.seed,
+                    value: spec.value_of(r.f_hex, r.f_sq),
+                })
+            })
+            .collect();
+        Refined {
+            crossings: crossings(spec, lattice, &samples),
+            spec: spec.clone(),
+            lattice: lattice.clone(),
+        }
+    }
+
+    fn on_coarse_grid(&self, row: &ResultRow) -> bool {
+        self.lattice
+            .keys
+            .iter()
+            .zip(&self.lattice.coarse)
+            .all(|(k, values)| row.get(k).is_some_and(|v| values.contains(&v)))
+    }
+
+    fn quantity_label(&self) -> &str {
+        match self.spec.quantity.as_str() {
+            "f_ordered" => "f_hex + f_sq",
+            q => q,
+        }
+    }
+
+    /// The crossings on the lines of the (x, y) plane, in its coordinates.
+    pub fn marks(&self, x: &str, y: &str) -> Vec<Mark> {
+        let axis_of = |key: &str| {
+            let path = crate::config::symbol(key).map_or(key, |s| s.key);
+            self.lattice
+                .keys
+                .iter()
+                .position(|k| crate::config::symbol(k).map_or(k.as_str(), |s| s.key) == path)
+        };
+        let (Some(ix), Some(iy)) = (axis_of(x), axis_of(y)) else {
+            return Vec::new();
+        };
+        self.crossings
+            .iter()
+            .filter(|c| c.axis == ix || c.axis == iy)
+            .map(|c| {
+                let mut at = c.lower.coords.clone();
+                at[c.axis] = c.position;
+                Mark {
+                    x: at[ix],
+                    y: at[iy],
+                    along_x: c.axis == ix,
+                    error: c.error,
+                }
+            })
+            .collect()
+    }
+}
