@@ -358,13 +358,21 @@ fn spelled(text: &str) -> String {
 /// `line` broken into lines of at most `columns` characters, after a comma where it can be
 /// and after a space otherwise; a word longer than a line is left whole.
 fn wrap(line: &str, columns: usize) -> Vec<String> {
+    // As many lines as the width needs, cut near equal lengths (at the first ", " past the
+    // even share), so that no short tail such as "seed 1" is left alone on a line.
+    let total = line.trim_end().chars().count();
+    let lines = total.div_ceil(columns.max(1)).max(1);
+    let target = total.div_ceil(lines);
     let mut out = Vec::new();
     let mut rest = line.trim_end();
     while rest.chars().count() > columns {
         let head: String = rest.chars().take(columns + 1).collect();
-        let cut = head
-            .rfind(", ")
-            .map(|i| i + 1)
+        let commas: Vec<usize> = head.match_indices(", ").map(|(i, _)| i + 1).collect();
+        let cut = commas
+            .iter()
+            .copied()
+            .find(|&i| head[..i].chars().count() >= target)
+            .or_else(|| commas.last().copied())
             .or_else(|| head.rfind(' '))
             .filter(|&i| i > 0);
         let Some(cut) = cut else { break };
@@ -388,12 +396,13 @@ mod tests {
     }
 
     #[test]
-    fn a_long_caption_wraps_after_a_comma_and_keeps_every_character() {
+    fn a_long_caption_wraps_after_a_comma_into_even_lines_and_keeps_every_character() {
         let label = "wet, N = 250, A = 7, P = 120, gamma_b = 0.1, seed 3";
         let lines = wrap(label, 49);
+        // Two lines, cut at the first comma past half the length: no "seed 3" alone.
         assert_eq!(
             lines,
-            ["wet, N = 250, A = 7, P = 120, gamma_b = 0.1,", "seed 3"]
+            ["wet, N = 250, A = 7, P = 120,", "gamma_b = 0.1, seed 3"]
         );
         assert!(lines.iter().all(|l| l.chars().count() <= 49));
         assert_eq!(
