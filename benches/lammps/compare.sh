@@ -21,6 +21,18 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 dt=$($swirl config | sed -n 's/.*dt = \([^,]*\),.*/\1/p')
 skin=$($swirl config | sed -n 's/^skin = //p')   # the same neighbour skin for both engines
+# Every contact parameter and the container radius from swirl's configuration: key KEY of
+# section [SECTION].
+value() { $swirl config | awk -v s="[$1]" -v k="$2" '$0 == s {in_s = 1; next} /^\[/ {in_s = 0} in_s && $1 == k {print $3}'; }
+contact=()
+for side in particle wall; do
+    prefix=$([ $side = wall ] && echo w || true)
+    kn=$(value $side normal_stiffness); ratio=$(value $side tangential_stiffness_ratio)
+    contact+=(-var "${prefix}kn" "$kn" -var "${prefix}kt" "$(awk -v a="$kn" -v b="$ratio" 'BEGIN{printf "%.17e", a * b}')"
+              -var "${prefix}gn" "$(value $side normal_damping)" -var "${prefix}gt" "$(value $side tangential_damping)"
+              -var "${prefix}mu" "$(value $side friction)")
+done
+contact+=(-var R "$(value system container_radius)")
 
 json_field() { sed -n "s/.*\"$1\": \([-0-9.e+]*\).*/\1/p" | head -1; }
 
@@ -40,7 +52,7 @@ for system in random-start clustered pressed-pile wet-cluster wet-maximum; do
         z=$(echo "$out" | json_field mean_contacts_per_disk)
         lmp -in benches/lammps/swirl.in -log none -screen "$work/lmp.out" \
             -var data "$work/$system.data" -var steps "$steps" -var dt "$dt" \
-            -var A "$A" -var P "$P" -var gb "$gb" -var gx "$gx" -var skin "$skin" > /dev/null
+            -var A "$A" -var P "$P" -var gb "$gb" -var gx "$gx" -var skin "$skin" "${contact[@]}" > /dev/null
         loop=$(sed -n 's/^Loop time of \([0-9.e+-]*\) on 1 procs for \([0-9]*\) steps with \([0-9]*\) atoms.*/\1 \2 \3/p' "$work/lmp.out")
         lns=$(echo "$loop" | awk '{printf "%.3f", $1 * 1e9 / ($2 * $3)}')
         best_swirl=$(awk -v a="$ns" -v b="$best_swirl" 'BEGIN{print (b == "" || a < b) ? a : b}')
