@@ -36,7 +36,7 @@ pub use crate::engine::contact::PAIR_ADDITIVE_OVERLAP;
 pub const MAX_OMEGA_DT: f64 = 0.816_496_580_927_726;
 
 /// What the health check compares each step with, worked out once per run from the laws,
-/// the time step and the smallest disk: the overlap limit and the overlap at which a contact
+/// the time step and the disks' largest diameter and smallest mass: the overlap limit and the overlap at which a contact
 /// would stop being resolved. The common case is two comparisons.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HealthLimits {
@@ -49,13 +49,14 @@ pub struct HealthLimits {
     pair: SpringDashpot,
     wall: SpringDashpot,
     time_step: f64,
-    /// The smallest disk's diameter and mass: the geometry the limits are worked out for.
+    /// The diameter and mass the limits are worked out for (the largest diameter and the
+    /// smallest mass of the disks, [`HealthLimits::of_disks`]).
     diameter: f64,
     mass: f64,
 }
 
 impl HealthLimits {
-    /// The limits of `config` for disks no smaller or lighter than `diameter` and `mass`.
+    /// The limits of `config` for contacts of disks of `diameter` and `mass`.
     pub fn new(config: &Config, diameter: f64, mass: f64) -> HealthLimits {
         let pair = config.pair_model().spring_dashpot;
         let wall = config.wall_model().spring_dashpot;
@@ -81,6 +82,18 @@ impl HealthLimits {
             diameter,
             mass,
         }
+    }
+
+    /// The limits for a set of disks, bounds that hold for every pair of them and every disk
+    /// at the wall: the largest diameter with the smallest mass. `ω²` of a contact grows with
+    /// its contact factor and falls with its effective mass; under `sqrt(δ/d)` the factor at
+    /// a given relative overlap does not depend on the size, but under `sqrt(δ R_eff)` it
+    /// grows with it, so that the smallest disk (the bound once used) would let a larger,
+    /// equally heavy pair pass unresolved.
+    pub fn of_disks(config: &Config, diameters: &[f64], masses: &[f64]) -> HealthLimits {
+        let largest = diameters.iter().copied().fold(0.0, f64::max);
+        let lightest = masses.iter().copied().fold(f64::INFINITY, f64::min);
+        HealthLimits::new(config, largest, lightest)
     }
 
     /// The limits for the disks of `config` itself (`system.disk_diameter`, `disk_mass`).
@@ -374,6 +387,40 @@ mod tests {
         let paper = HealthLimits::of_config(&Config::default());
         assert!(paper.pair_resolution_overlap > 1.0 && paper.wall_resolution_overlap > 1.0);
         assert!(paper.admit(0.1, 0.1) && !paper.admit(0.14, 0.0) && !paper.admit(0.0, 0.14));
+    }
+
+    #[test]
+    fn the_limits_of_unequal_disks_resolve_their_stiffest_pair() {
+        // Bidisperse disks of equal mass under the effective-radius reading: the pair of the
+        // two large disks is the stiffest at a given relative overlap. At the limits' pair
+        // resolution overlap it must still be resolved (the smallest disk's limits let it
+        // through at ω·dt = 0.816 · √1.4 ≈ 0.97: the factor sqrt(δ R_eff) at one relative
+        // overlap grows as the size).
+        let mut config = Config::default();
+        config.numerics.time_step = Some(2e-3);
+        config.numerics.allow_large_time_step = true;
+        config.contact.hertz_scale = HertzScale::EffectiveRadius;
+        let limits = HealthLimits::of_disks(&config, &[1.0, 1.4, 1.0], &[1.0, 1.0, 1.0]);
+        let pair = config.pair_model().spring_dashpot;
+        let wall = config.wall_model().spring_dashpot;
+        for (d, r_eff, m_eff, rel, law) in [
+            (1.4, 0.35, 0.5, limits.pair_resolution_overlap, &pair),
+            (1.2, 1.4 / 4.8, 0.5, limits.pair_resolution_overlap, &pair),
+            (1.0, 0.25, 0.5, limits.pair_resolution_overlap, &pair),
+            (1.4, 0.7, 1.0, limits.wall_resolution_overlap, &wall),
+            (1.0, 0.5, 1.0, limits.wall_resolution_overlap, &wall),
+        ] {
+            let omega_dt = contact_omega_squared(law, rel * d, d, r_eff, m_eff).sqrt() * 2e-3;
+            assert!(
+                omega_dt <= MAX_OMEGA_DT * (1.0 + 1e-12),
+                "d = {d}: ω·dt = {omega_dt} at the limit {rel}"
+            );
+        }
+        // Equal disks: the same limits as the configuration's own.
+        assert_eq!(
+            HealthLimits::of_disks(&config, &[1.0; 3], &[1.0; 3]),
+            HealthLimits::of_config(&config)
+        );
     }
 
     #[test]

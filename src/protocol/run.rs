@@ -351,14 +351,7 @@ pub fn run(
     );
     let mut analysis = OrderAnalysis::default();
     let mut last_good = world.clone();
-    let limits = {
-        let smallest = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
-        HealthLimits::new(
-            &config,
-            smallest(&world.disks.diameter),
-            smallest(&world.disks.mass),
-        )
-    };
+    let limits = HealthLimits::of_disks(&config, &world.disks.diameter, &world.disks.mass);
 
     let progress_every = (spc / 200).max(1);
     let start_step = world.step;

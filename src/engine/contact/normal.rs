@@ -44,13 +44,14 @@ pub fn hertz_argument<R: Real>(
     }
 }
 
-/// The factor that multiplies both springs and both dashpots, given the relative overlap
-/// `δ/d`: `sqrt(δ/d)` for the Hertz law, 1 for the linear one. `d` is the contact's
+/// The factor that multiplies both springs and both dashpots, given the Hertz argument of
+/// [`hertz_argument`] (`δ/d` under the paper's reading, `δ R_eff` under the effective-radius
+/// one): its square root for the Hertz law, 1 for the linear one. `d` is the contact's
 /// diameter (`(σ_i + σ_j)/2` for a pair, `σ_i` at the wall).
 #[inline(always)]
-pub fn contact_factor<R: Real>(law: NormalLaw, relative_overlap: R) -> R {
+pub fn contact_factor<R: Real>(law: NormalLaw, hertz_argument: R) -> R {
     match law {
-        NormalLaw::Hertz => relative_overlap.sqrt(),
+        NormalLaw::Hertz => hertz_argument.sqrt(),
         NormalLaw::Linear => R::splat(1.0),
     }
 }
