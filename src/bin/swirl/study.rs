@@ -251,13 +251,27 @@ pub(super) fn write_slurm_script(args: &SweepArgs, tasks: u64) -> Result<(), Str
         options: args.slurm_options.clone(),
     };
     let path = study::slurm::write_job_array(&exe, &out, &words, &job)?;
-    println!(
-        "wrote {}\nsubmit:  sbatch {}\nthen:    {} merge {}",
-        path.display(),
-        path.display(),
-        exe.display(),
-        out.display()
-    );
+    if args.refine {
+        println!(
+            "wrote {}\nsubmit:  sbatch {}   (one refinement round per submission)\nthen:    \
+             submit it again after each round until `{} sweep FILE --refine --estimate --out {}` \
+             says the refinement has converged, then {} merge {}",
+            path.display(),
+            path.display(),
+            exe.display(),
+            out.display(),
+            exe.display(),
+            out.display()
+        );
+    } else {
+        println!(
+            "wrote {}\nsubmit:  sbatch {}\nthen:    {} merge {}",
+            path.display(),
+            path.display(),
+            exe.display(),
+            out.display()
+        );
+    }
     Ok(())
 }
 
