@@ -293,6 +293,207 @@ pub fn line_chart_png(
         .map_err(|e| format!("cannot encode PNG: {e}"))
 }
 
+/// A point of a plane: x, y, its colour, and its value.
+pub type PlanePoint = (f64, f64, (u8, u8, u8), f64);
+/// A segment between two points of a plane.
+pub type Segment = ((f64, f64), (f64, f64));
+/// A mark at a point, with an optional error bar.
+pub type PlaneMark = ((f64, f64), Option<Segment>);
+
+/// A plane of coloured disks in data coordinates (a (P, A) diagram), as `plane_png` draws
+/// it: the same points, colours, dashed line and marks as the figure's SVG.
+pub struct PlanePicture<'a> {
+    pub title: &'a str,
+    pub subtitle: &'a str,
+    /// The line under the plane (what the dashed line and the marks are).
+    pub note: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    pub x_ticks: &'a [f64],
+    pub y_ticks: &'a [f64],
+    /// Each point: x, y, its colour, and its value written inside when the disk is large.
+    pub points: &'a [PlanePoint],
+    /// The disks' radius in pixels.
+    pub radius: f64,
+    pub dashed: &'a [Segment],
+    /// Red squares, each with an optional error bar from one end to the other.
+    pub marks: &'a [PlaneMark],
+    /// The colour bar from 0 to 1 and its label.
+    pub colour: &'a dyn Fn(f64) -> (u8, u8, u8),
+    pub colour_label: &'a str,
+}
+
+/// The PNG of a [`PlanePicture`], 760 × 500 like the SVG.
+pub fn plane_png(p: &PlanePicture) -> Result<Vec<u8>, String> {
+    let (w, h) = (760u32, 500u32);
+    let mut pixmap = Pixmap::new(w, h).ok_or("cannot allocate the picture")?;
+    pixmap.fill(Color::WHITE);
+    let (left, right, top, bottom) = (80.0f32, 150.0f32, 62.0f32, 56.0f32);
+    let (pw, ph) = (w as f32 - left - right, h as f32 - top - bottom);
+    let px = |x: f64| left + ((x - p.x_range.0) / (p.x_range.1 - p.x_range.0)) as f32 * pw;
+    let py = |y: f64| top + (1.0 - ((y - p.y_range.0) / (p.y_range.1 - p.y_range.0)) as f32) * ph;
+    let mut paint = Paint {
+        anti_alias: true,
+        ..Paint::default()
+    };
+    let thin = Stroke {
+        width: 1.0,
+        ..Stroke::default()
+    };
+    let line =
+        |pixmap: &mut Pixmap, paint: &Paint, stroke: &Stroke, a: (f32, f32), b: (f32, f32)| {
+            let mut pb = PathBuilder::new();
+            pb.move_to(a.0, a.1);
+            pb.line_to(b.0, b.1);
+            if let Some(path) = pb.finish() {
+                pixmap.stroke_path(&path, paint, stroke, Transform::identity(), None);
+            }
+        };
+    paint.set_color_rgba8(200, 200, 200, 255);
+    for &t in p.x_ticks {
+        line(&mut pixmap, &paint, &thin, (px(t), top), (px(t), top + ph));
+    }
+    for &t in p.y_ticks {
+        line(
+            &mut pixmap,
+            &paint,
+            &thin,
+            (left, py(t)),
+            (left + pw, py(t)),
+        );
+    }
+    let tick = |t: f64| {
+        format!("{t:.4}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_owned()
+    };
+    for &t in p.x_ticks {
+        let l = tick(t);
+        draw_text(
+            &mut pixmap,
+            px(t) - 4.0 * l.len() as f32,
+            top + ph + 6.0,
+            &l,
+            1,
+            (60, 60, 60),
+        );
+    }
+    for &t in p.y_ticks {
+        let l = tick(t);
+        draw_text(
+            &mut pixmap,
+            left - 6.0 - 8.0 * l.len() as f32,
+            py(t) - 4.0,
+            &l,
+            1,
+            (60, 60, 60),
+        );
+    }
+    let radius = p.radius as f32;
+    for &(x, y, (r, g, b), v) in p.points {
+        paint.set_color_rgba8(r, g, b, 255);
+        fill_circle(&mut pixmap, &paint, px(x), py(y), radius);
+        paint.set_color_rgba8(68, 68, 68, 255);
+        if let Some(path) = PathBuilder::from_circle(px(x), py(y), radius) {
+            pixmap.stroke_path(&path, &paint, &thin, Transform::identity(), None);
+        }
+        if radius >= 11.0 {
+            let text = format!("{v:.2}");
+            let text = text.trim_start_matches('0');
+            let ink = if v > 0.45 { (255, 255, 255) } else { (0, 0, 0) };
+            draw_text(
+                &mut pixmap,
+                px(x) - 4.0 * text.len() as f32,
+                py(y) - 4.0,
+                text,
+                1,
+                ink,
+            );
+        }
+    }
+    paint.set_color_rgba8(204, 0, 0, 255);
+    let dashed = Stroke {
+        width: 2.0,
+        dash: tiny_skia::StrokeDash::new(vec![6.0, 4.0], 0.0),
+        ..Stroke::default()
+    };
+    for &(a, b) in p.dashed {
+        line(
+            &mut pixmap,
+            &paint,
+            &dashed,
+            (px(a.0), py(a.1)),
+            (px(b.0), py(b.1)),
+        );
+    }
+    let bar = Stroke {
+        width: 2.0,
+        ..Stroke::default()
+    };
+    for &((x, y), error) in p.marks {
+        if let Some((a, b)) = error {
+            line(
+                &mut pixmap,
+                &paint,
+                &bar,
+                (px(a.0), py(a.1)),
+                (px(b.0), py(b.1)),
+            );
+        }
+        if let Some(rect) = Rect::from_xywh(px(x) - 3.0, py(y) - 3.0, 6.0, 6.0) {
+            pixmap.fill_rect(rect, &paint, Transform::identity(), None);
+        }
+    }
+    // The colour bar.
+    let bx = w as f32 - right + 30.0;
+    let steps = 50;
+    for i in 0..steps {
+        let (r, g, b) = (p.colour)((i as f64 + 0.5) / steps as f64);
+        paint.set_color_rgba8(r, g, b, 255);
+        let hh = ph / steps as f32;
+        if let Some(rect) = Rect::from_xywh(bx, top + ph - (i + 1) as f32 * hh, 18.0, hh + 0.3) {
+            pixmap.fill_rect(rect, &paint, Transform::identity(), None);
+        }
+    }
+    for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+        let l = tick(t);
+        draw_text(
+            &mut pixmap,
+            bx + 24.0,
+            top + ph * (1.0 - t as f32) - 4.0,
+            &l,
+            1,
+            (0, 0, 0),
+        );
+    }
+    draw_text(
+        &mut pixmap,
+        bx - 8.0,
+        top - 16.0,
+        p.colour_label,
+        1,
+        (0, 0, 0),
+    );
+    draw_text(&mut pixmap, 8.0, 6.0, p.title, 1, (0, 0, 0));
+    draw_text(&mut pixmap, 8.0, 20.0, p.subtitle, 1, (85, 85, 85));
+    draw_text(
+        &mut pixmap,
+        left + pw / 2.0 - 4.0 * p.x_label.len() as f32,
+        h as f32 - 38.0,
+        p.x_label,
+        1,
+        (0, 0, 0),
+    );
+    draw_text(&mut pixmap, 8.0, 40.0, p.y_label, 1, (0, 0, 0));
+    draw_text(&mut pixmap, left, h as f32 - 16.0, p.note, 1, (204, 0, 0));
+    pixmap
+        .encode_png()
+        .map_err(|e| format!("cannot encode PNG: {e}"))
+}
+
 fn fill_circle(pixmap: &mut Pixmap, paint: &Paint, x: f32, y: f32, radius: f32) {
     if let Some(path) = PathBuilder::from_circle(x, y, radius) {
         pixmap.fill_path(&path, paint, FillRule::Winding, Transform::identity(), None);

@@ -354,3 +354,99 @@ impl Refined {
             .collect()
     }
 }
+
+/// The PNG of [`diagram_svg`]'s figure: the same cells, colours, dashed line and refined
+/// crossings, drawn by `io::picture::plane_png` (760 × 500, the bitmap font).
+pub fn diagram_png(
+    rows: &[ResultRow],
+    x: &str,
+    y: &str,
+    quantity: &str,
+    title: &str,
+    contour: Option<f64>,
+    refined: Option<&Refined>,
+) -> Result<Vec<u8>, String> {
+    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
+    for r in rows {
+        if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
+            cells
+                .entry(((xv * 1e6).round() as i64, (yv * 1e6).round() as i64))
+                .or_default()
+                .push(r);
+        }
+    }
+    let xs = Scale::of(rows.iter().filter_map(|r| r.get(x)));
+    let ys = Scale::of(rows.iter().filter_map(|r| r.get(y)));
+    let (plot_w, plot_h) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
+    let distinct = |f: &dyn Fn(&(i64, i64)) -> i64| {
+        let mut v: Vec<i64> = cells.keys().map(f).collect();
+        v.sort_unstable();
+        v.dedup();
+        v.len().max(1) as f64
+    };
+    let radius =
+        (0.42 * (plot_w / distinct(&|k| k.0)).min(plot_h / distinct(&|k| k.1))).clamp(4.0, 22.0);
+    let rgb = |v: f64| {
+        let hex = colour_of(v);
+        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).unwrap_or(0);
+        (byte(1), byte(3), byte(5))
+    };
+    let points: Vec<crate::io::picture::PlanePoint> = cells
+        .values()
+        .map(|c| {
+            let (v, _) = cell(c, quantity);
+            (
+                c[0].get(x).unwrap_or(0.0),
+                c[0].get(y).unwrap_or(0.0),
+                rgb(v),
+                v,
+            )
+        })
+        .collect();
+    let (mut dashed, mut marks, mut note) = (Vec::new(), Vec::new(), String::new());
+    if let Some(level) = contour {
+        let coarse: Vec<ResultRow> = match refined {
+            Some(r) => rows
+                .iter()
+                .filter(|row| r.on_coarse_grid(row))
+                .cloned()
+                .collect(),
+            None => rows.to_vec(),
+        };
+        dashed = contour_segments(&coarse, x, y, level);
+        note = format!("dashed: f_hex + f_sq = {level}");
+        if let Some(r) = refined {
+            for m in r.marks(x, y) {
+                let bar = m.error.map(|e| {
+                    if m.along_x {
+                        ((m.x - e, m.y), (m.x + e, m.y))
+                    } else {
+                        ((m.x, m.y - e), (m.x, m.y + e))
+                    }
+                });
+                marks.push(((m.x, m.y), bar));
+            }
+            note = format!(
+                "dashed: {} = {level}, coarse grid; squares: refined crossings +- 1 s.e.",
+                r.quantity_label()
+            );
+        }
+    }
+    crate::io::picture::plane_png(&crate::io::picture::PlanePicture {
+        title,
+        subtitle: &fidelity_line(rows),
+        note: &note,
+        x_label: key_label(x),
+        y_label: key_label(y),
+        x_range: (xs.lo, xs.hi),
+        y_range: (ys.lo, ys.hi),
+        x_ticks: &xs.ticks(),
+        y_ticks: &ys.ticks(),
+        points: &points,
+        radius,
+        dashed: &dashed,
+        marks: &marks,
+        colour: &rgb,
+        colour_label: key_label(quantity),
+    })
+}

@@ -300,6 +300,18 @@ pub fn figures_refined(
                     )
                     .into_bytes(),
                 });
+                files.push(FigureFile {
+                    name: format!("{q}.png"),
+                    contents: diagram_png(
+                        rows,
+                        &x,
+                        &y,
+                        q,
+                        &format!("{title}: {q}"),
+                        spec.ordered_contour,
+                        refined,
+                    )?,
+                });
             }
         }
         PlotKind::Seeds => {
@@ -412,6 +424,41 @@ mod tests {
         }
         // Outside the field's range: no line.
         assert!(contour_segments(&rows, "P", "A", 0.9).is_empty());
+        // The diagram as SVG and as PNG from the same cells: each point's disk in the PNG has
+        // the colour its value has in the SVG.
+        let spec = PlotSpec {
+            kind: PlotKind::Diagram,
+            x: Some("P".into()),
+            y: Some("A".into()),
+            series: None,
+            quantities: vec!["f_hex".into()],
+            cycles: Vec::new(),
+            ordered_contour: Some(0.25),
+        };
+        let files = figures(&spec, &rows, "linear field").unwrap();
+        let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names, ["f_hex.svg", "f_hex.png"]);
+        let png = tiny_skia::Pixmap::decode_png(&files[1].contents).unwrap();
+        assert_eq!((png.width(), png.height()), (760, 500));
+        let svg = String::from_utf8(files[0].contents.clone()).unwrap();
+        let (xs, ys) = (
+            Scale::of([0.0, 2.0].into_iter()),
+            Scale::of([0.0, 2.0].into_iter()),
+        );
+        let (plot_w, plot_h) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
+        for r in &rows {
+            let colour = colour_of(r.f_hex);
+            assert!(
+                svg.contains(&format!("fill=\"{colour}\"")),
+                "{colour} in the SVG"
+            );
+            // A few pixels off the centre, clear of the value written there.
+            let cx = (LEFT + xs.fraction(r.period) * plot_w) as u32 + 8;
+            let cy = (TOP + (1.0 - ys.fraction(r.amplitude)) * plot_h) as u32 + 8;
+            let px = png.pixel(cx, cy).unwrap();
+            let hex = format!("#{:02x}{:02x}{:02x}", px.red(), px.green(), px.blue());
+            assert_eq!(hex, colour, "point P = {}, A = {}", r.period, r.amplitude);
+        }
         // A missing corner removes its squares only.
         let partial: Vec<ResultRow> = rows
             .into_iter()
