@@ -5,7 +5,7 @@ use super::{effective_config, SweepArgs};
 use std::fs;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use std::sync::{Arc, Mutex};
+use std::sync::Mutex;
 use swirl::config::Config;
 use swirl::io::atomic::write_atomic;
 use swirl::protocol::run::RunSummary;
@@ -48,6 +48,13 @@ pub fn sweep_refined(args: &SweepArgs) -> Result<(), String> {
         why: vec!["coarse grid".into(); plan.points.len()],
     };
     let mut configs = point_configs(args, &plan, 0)?;
+    let context = Context {
+        args,
+        title: &file.title,
+        spec: &spec,
+        lattice: &lattice,
+        seeds: &seeds,
+    };
 
     if !args.estimate {
         fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
@@ -58,15 +65,8 @@ pub fn sweep_refined(args: &SweepArgs) -> Result<(), String> {
     if let Some(tasks) = args.slurm {
         return super::study::write_slurm_script(args, tasks);
     }
-    let stop = Arc::new(AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(signal, Arc::clone(&stop))
-            .map_err(|e| format!("cannot install the signal handler: {e}"))?;
-    }
-    let jobs = args.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        usize::from,
-    );
+    let stop = super::study::stop_on_signals()?;
+    let jobs = super::study::jobs_of(args);
     let point_dir = |plan: &Plan, i: usize| args.out.join("points").join(&plan.points[i].name);
     let in_shard = |position: usize| {
         args.shard
@@ -118,18 +118,7 @@ pub fn sweep_refined(args: &SweepArgs) -> Result<(), String> {
                     .map(|&i| finished(&configs[i], &point_dir(&plan, i)))
                     .collect();
                 summaries.extend(finished_now);
-                write_outputs(
-                    args,
-                    &file.title,
-                    &spec,
-                    &lattice,
-                    &plan,
-                    &rounds,
-                    &configs,
-                    &summaries,
-                    &seeds,
-                    false,
-                )?;
+                write_outputs(&context, &plan, &rounds, &configs, &summaries, false)?;
                 if !failed.is_empty() {
                     return Err(format!(
                         "{} point(s) did not finish:\n  {}",
@@ -171,18 +160,7 @@ pub fn sweep_refined(args: &SweepArgs) -> Result<(), String> {
         configs.extend(point_configs(args, &plan, first)?);
         if !args.estimate {
             folder::claim_refined_folder(&args.out, &plan)?;
-            write_outputs(
-                args,
-                &file.title,
-                &spec,
-                &lattice,
-                &plan,
-                &rounds,
-                &configs,
-                &summaries,
-                &seeds,
-                false,
-            )?;
+            write_outputs(&context, &plan, &rounds, &configs, &summaries, false)?;
         }
         eprintln!(
             "refinement round {}: {} points added (why: {})",
@@ -200,18 +178,7 @@ pub fn sweep_refined(args: &SweepArgs) -> Result<(), String> {
         );
         return Ok(());
     }
-    write_outputs(
-        args,
-        &file.title,
-        &spec,
-        &lattice,
-        &plan,
-        &rounds,
-        &configs,
-        &summaries,
-        &seeds,
-        converged,
-    )?;
+    write_outputs(&context, &plan, &rounds, &configs, &summaries, converged)?;
     println!(
         "the refinement converged after {} rounds: {} points; results in {}, why each point \
          was added in {}",
@@ -298,21 +265,33 @@ fn samples_of(
         .collect()
 }
 
+/// What every round of one refinement shares.
+struct Context<'a> {
+    args: &'a SweepArgs,
+    title: &'a str,
+    spec: &'a RefineSpec,
+    lattice: &'a Lattice,
+    /// The sweep's own seeds, those of every new place.
+    seeds: &'a [u64],
+}
+
 /// The results file (results.csv, or the shard's file with its points of every round),
 /// refinement.md and refinement-contour.csv.
-#[allow(clippy::too_many_arguments)]
 fn write_outputs(
-    args: &SweepArgs,
-    title: &str,
-    spec: &RefineSpec,
-    lattice: &Lattice,
+    context: &Context,
     plan: &Plan,
     rounds: &Rounds,
     configs: &[Config],
     summaries: &[Option<RunSummary>],
-    seeds: &[u64],
     converged: bool,
 ) -> Result<(), String> {
+    let Context {
+        args,
+        title,
+        spec,
+        lattice,
+        seeds,
+    } = *context;
     let out: &Path = &args.out;
     let io_err = |e: std::io::Error| format!("{}: {e}", out.display());
     let mut rows: Vec<ResultRow> = Vec::new();

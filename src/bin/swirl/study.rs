@@ -17,6 +17,25 @@ use swirl::study::point::{
 use swirl::study::{self, folder, Plan, SweepFile};
 
 /// The plan of a sweep command: from its file at its fidelity, or from --vary.
+/// A flag that SIGINT and SIGTERM set: every running point stops at a step boundary with a
+/// checkpoint.
+pub(super) fn stop_on_signals() -> Result<Arc<AtomicBool>, String> {
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, Arc::clone(&stop))
+            .map_err(|e| format!("cannot install the signal handler: {e}"))?;
+    }
+    Ok(stop)
+}
+
+/// Points at once: `--jobs`, or one per core.
+pub(super) fn jobs_of(args: &SweepArgs) -> usize {
+    args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        usize::from,
+    )
+}
+
 pub(super) fn sweep_plan(args: &SweepArgs) -> Result<(Plan, Option<SweepFile>), String> {
     let (mut plan, file) = match &args.file {
         Some(path) => {
@@ -125,15 +144,8 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
     if let Some(tasks) = args.slurm {
         return write_slurm_script(&args, tasks);
     }
-    let stop = Arc::new(AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(signal, Arc::clone(&stop))
-            .map_err(|e| format!("cannot install the signal handler: {e}"))?;
-    }
-    let jobs = args.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        usize::from,
-    );
+    let stop = stop_on_signals()?;
+    let jobs = jobs_of(&args);
     let bar = if std::io::stderr().is_terminal() {
         let bar =
             ProgressBar::with_draw_target(Some(chosen.len() as u64), ProgressDrawTarget::stderr());

@@ -40,15 +40,7 @@ pub fn diagram_svg(
     contour: Option<f64>,
     refined: Option<&Refined>,
 ) -> String {
-    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
-    for r in rows {
-        if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
-            cells
-                .entry(((xv * 1e6).round() as i64, (yv * 1e6).round() as i64))
-                .or_default()
-                .push(r);
-        }
-    }
+    let cells = diagram_cells(rows, x, y);
     let xs = Scale::of(rows.iter().filter_map(|r| r.get(x)));
     let ys = Scale::of(rows.iter().filter_map(|r| r.get(y)));
     let mut out = String::new();
@@ -61,15 +53,7 @@ pub fn diagram_svg(
         key_label(x),
         key_label(y),
     );
-    let distinct = |f: &dyn Fn(&(i64, i64)) -> i64| {
-        let mut v: Vec<i64> = cells.keys().map(f).collect();
-        v.sort_unstable();
-        v.dedup();
-        v.len().max(1) as f64
-    };
-    let nx = distinct(&|k| k.0);
-    let ny = distinct(&|k| k.1);
-    let radius = (0.42 * (plot_w / nx).min(plot_h / ny)).clamp(4.0, 22.0);
+    let radius = disk_radius(&cells, plot_w, plot_h);
     for cell_rows in cells.values() {
         let (v, _) = cell(cell_rows, quantity);
         let cx = LEFT + xs.fraction(cell_rows[0].get(x).unwrap_or(0.0)) * plot_w;
@@ -99,14 +83,7 @@ pub fn diagram_svg(
         };
         // A refined map draws the dashed line on its coarse grid only (marching squares needs
         // whole squares) and marks each refined crossing with its error.
-        let coarse: Vec<ResultRow> = match refined {
-            Some(r) => rows
-                .iter()
-                .filter(|row| r.on_coarse_grid(row))
-                .cloned()
-                .collect(),
-            None => rows.to_vec(),
-        };
+        let coarse = coarse_rows(rows, refined);
         for (a, b) in contour_segments(&coarse, x, y, level) {
             let ((x0, y0), (x1, y1)) = (to_px(a), to_px(b));
             let _ = writeln!(
@@ -198,12 +175,7 @@ pub fn contour_segments(
     level: f64,
 ) -> Vec<((f64, f64), (f64, f64))> {
     let key = |v: f64| (v * 1e6).round() as i64;
-    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
-    for r in rows {
-        if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
-            cells.entry((key(xv), key(yv))).or_default().push(r);
-        }
-    }
+    let cells = diagram_cells(rows, x, y);
     let distinct = |f: &dyn Fn(&ResultRow) -> Option<f64>| {
         let mut v: Vec<f64> = rows.iter().filter_map(f).collect();
         v.sort_by(f64::total_cmp);
@@ -366,26 +338,11 @@ pub fn diagram_png(
     contour: Option<f64>,
     refined: Option<&Refined>,
 ) -> Result<Vec<u8>, String> {
-    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
-    for r in rows {
-        if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
-            cells
-                .entry(((xv * 1e6).round() as i64, (yv * 1e6).round() as i64))
-                .or_default()
-                .push(r);
-        }
-    }
+    let cells = diagram_cells(rows, x, y);
     let xs = Scale::of(rows.iter().filter_map(|r| r.get(x)));
     let ys = Scale::of(rows.iter().filter_map(|r| r.get(y)));
     let (plot_w, plot_h) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
-    let distinct = |f: &dyn Fn(&(i64, i64)) -> i64| {
-        let mut v: Vec<i64> = cells.keys().map(f).collect();
-        v.sort_unstable();
-        v.dedup();
-        v.len().max(1) as f64
-    };
-    let radius =
-        (0.42 * (plot_w / distinct(&|k| k.0)).min(plot_h / distinct(&|k| k.1))).clamp(4.0, 22.0);
+    let radius = disk_radius(&cells, plot_w, plot_h);
     let rgb = |v: f64| {
         let hex = colour_of(v);
         let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).unwrap_or(0);
@@ -405,14 +362,7 @@ pub fn diagram_png(
         .collect();
     let (mut dashed, mut marks, mut note) = (Vec::new(), Vec::new(), String::new());
     if let Some(level) = contour {
-        let coarse: Vec<ResultRow> = match refined {
-            Some(r) => rows
-                .iter()
-                .filter(|row| r.on_coarse_grid(row))
-                .cloned()
-                .collect(),
-            None => rows.to_vec(),
-        };
+        let coarse = coarse_rows(rows, refined);
         dashed = contour_segments(&coarse, x, y, level);
         note = format!("dashed: f_hex + f_sq = {level}");
         if let Some(r) = refined {
@@ -449,4 +399,46 @@ pub fn diagram_png(
         colour: &rgb,
         colour_label: key_label(quantity),
     })
+}
+
+/// The diagram's cells: the rows at each (x, y), keyed by the coordinates to 1e-6 (a cell's
+/// value is its seed mean, [`cell`]).
+fn diagram_cells<'a>(
+    rows: &'a [ResultRow],
+    x: &str,
+    y: &str,
+) -> BTreeMap<(i64, i64), Vec<&'a ResultRow>> {
+    let key = |v: f64| (v * 1e6).round() as i64;
+    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
+    for r in rows {
+        if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
+            cells.entry((key(xv), key(yv))).or_default().push(r);
+        }
+    }
+    cells
+}
+
+/// The radius of the cells' disks in a plane of `plot_w` × `plot_h` pixels: 0.42 of the
+/// spacing of the distinct x and y values, between 4 and 22 pixels.
+fn disk_radius(cells: &BTreeMap<(i64, i64), Vec<&ResultRow>>, plot_w: f64, plot_h: f64) -> f64 {
+    let distinct = |f: &dyn Fn(&(i64, i64)) -> i64| {
+        let mut v: Vec<i64> = cells.keys().map(f).collect();
+        v.sort_unstable();
+        v.dedup();
+        v.len().max(1) as f64
+    };
+    (0.42 * (plot_w / distinct(&|k| k.0)).min(plot_h / distinct(&|k| k.1))).clamp(4.0, 22.0)
+}
+
+/// The rows the dashed line is drawn through: a refined map's coarse grid (marching squares
+/// needs whole squares), every row otherwise.
+fn coarse_rows(rows: &[ResultRow], refined: Option<&Refined>) -> Vec<ResultRow> {
+    match refined {
+        Some(r) => rows
+            .iter()
+            .filter(|row| r.on_coarse_grid(row))
+            .cloned()
+            .collect(),
+        None => rows.to_vec(),
+    }
 }
