@@ -1,4 +1,4 @@
-//! The physics cross-check against LAMMPS (`src/validation/lammps.rs`): two-body impacts,
+//! The physics cross-check against LAMMPS (`src/validation/lammps/`): two-body impacts,
 //! equal and unequal pairs and the wall, normal and oblique, with spin, in both engines. Skipped with a message when
 //! `lmp` is not installed (`scripts/install-bench-tools.sh lammps`; `.ci/run` installs it
 //! when it can). The report with the tables: `swirl cross-check --out reports/lammps`.

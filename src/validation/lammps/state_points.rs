@@ -373,7 +373,7 @@ pub fn report_markdown(
          Hertz reading) is passed from swirl's configuration.\n\n\
          ## Two-body impacts\n\n\
          The same initial state in both (gap, velocities, spin, dt = t_c/50 of the paper), each\n\
-         measured the same way from its step-by-step states (`src/validation/lammps.rs`). N_c is\n\
+         measured the same way from its step-by-step states (`src/validation/lammps/`). N_c is\n\
          the number of contact steps. {} of {} impacts within their bounds{}.\n\n",
         lammps_version(),
         checks.len() - checks.iter().filter(|c| !failures(c).is_empty()).count(),
@@ -386,7 +386,7 @@ pub fn report_markdown(
     );
     s += &markdown_table(checks);
     s += "\n**The bounds**, derived from what the two schemes do differently \
-          (`src/validation/lammps.rs`):\n\n\
+          (`src/validation/lammps/`):\n\n\
           - *t_c and e_n*: the same law and the same velocity-Verlet scheme in a different order of \
           operations, 1e-9 relative. At swirl's flat wall (a container of radius 10⁴ around the \
           origin) the disk's coordinates are near 10⁴, so its overlap rounds by 4 ε 10⁴/δ_max, \
