@@ -231,14 +231,7 @@ fn run_round(
         &options,
         &|point, outcome, s| {
             let _guard = log.lock();
-            eprintln!(
-                "{} {}: f_hex = {:.3}, f_sq = {:.3} ({:.0} s)",
-                outcome.verb(),
-                point.name,
-                s.f_hex.mean,
-                s.f_sq.mean,
-                s.wall_time_seconds
-            );
+            eprintln!("{}", super::study::point_line(point, outcome, s));
         },
     )
 }

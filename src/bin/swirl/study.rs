@@ -17,6 +17,22 @@ use swirl::study::point::{
 use swirl::study::{self, folder, Plan, SweepFile};
 
 /// The plan of a sweep command: from its file at its fidelity, or from --vary.
+/// The line a sweep prints as a point ends: what happened to it, its fractions, its time.
+pub(super) fn point_line(
+    point: &study::Point,
+    outcome: swirl::study::point::PointOutcome,
+    s: &swirl::protocol::run::RunSummary,
+) -> String {
+    format!(
+        "{} {}: f_hex = {:.3}, f_sq = {:.3} ({:.0} s)",
+        outcome.verb(),
+        point.name,
+        s.f_hex.mean,
+        s.f_sq.mean,
+        s.wall_time_seconds
+    )
+}
+
 /// A flag that SIGINT and SIGTERM set: every running point stops at a step boundary with a
 /// checkpoint.
 pub(super) fn stop_on_signals() -> Result<Arc<AtomicBool>, String> {
@@ -181,16 +197,7 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
         &|point, outcome, s| {
             let _guard = log.lock();
             bar.inc(1);
-            bar.suspend(|| {
-                eprintln!(
-                    "{} {}: f_hex = {:.3}, f_sq = {:.3} ({:.0} s)",
-                    outcome.verb(),
-                    point.name,
-                    s.f_hex.mean,
-                    s.f_sq.mean,
-                    s.wall_time_seconds
-                )
-            });
+            bar.suspend(|| eprintln!("{}", point_line(point, outcome, s)));
         },
     )?;
     bar.finish_and_clear();
