@@ -61,7 +61,7 @@ enum Command {
         after_help = "Examples:\n  swirl analyze out/snapshot-cycle-0010.xyz    # fractions first, then one CSV row per disk\n  swirl analyze out/snapshot-cycle-0010.xyz --json --set order.cutoff=1.3"
     )]
     Analyze(AnalyzeArgs),
-    /// Run the validation suite and write its report (README.md and SVG figures).
+    /// Run the validation suite and write its report (README.md and its figures, SVG and PNG).
     #[command(
         after_help = "Examples:\n  swirl validate                               # every case; writes reports/validation/README.md\n  swirl validate --out /tmp/report"
     )]

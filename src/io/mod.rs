@@ -1,6 +1,7 @@
 //! Reading and writing: extended XYZ snapshots, PNG pictures, the run's summary and series.
 
 pub mod atomic;
+pub mod chart;
 pub mod folder_lock;
 pub mod frames;
 pub mod lammps;

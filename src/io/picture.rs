@@ -154,145 +154,6 @@ pub fn render_png(
         .map_err(|e| format!("cannot encode PNG: {e}"))
 }
 
-/// A line chart as PNG bytes (800 × 500): `series` of (label, points) against a shared
-/// linear x axis and a y axis from 0, in the palette of the SVG figures, with a title, a
-/// subtitle, axis labels and a legend, for readers who would rather open a picture.
-pub fn line_chart_png(
-    title: &str,
-    subtitle: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[(&str, Vec<(f64, f64)>)],
-    window: Option<(f64, f64)>,
-) -> Result<Vec<u8>, String> {
-    let (w, h) = (800u32, 500u32);
-    let mut pixmap = Pixmap::new(w, h).ok_or("cannot allocate the chart")?;
-    pixmap.fill(Color::WHITE);
-    let (left, right, top, bottom) = (70.0f32, 170.0f32, 50.0f32, 50.0f32);
-    let points = || {
-        series
-            .iter()
-            .flat_map(|(_, p)| p.iter())
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-    };
-    let (x_lo, x_hi) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, _)| {
-        (a.min(*x), b.max(*x))
-    });
-    let y_hi = points().fold(0.0f64, |a, (_, y)| a.max(*y));
-    let (x_lo, x_hi) = if x_lo < x_hi {
-        (x_lo, x_hi)
-    } else {
-        (0.0, 1.0)
-    };
-    // A round tick step, the axis ending on a tick.
-    let raw = if y_hi > 0.0 { y_hi * 1.05 / 5.0 } else { 0.2 };
-    let step = crate::io::svg::nice_step(raw, &[1.0, 2.0, 5.0]);
-    let y_ticks = ((5.0 * raw / step).ceil() as usize).max(1);
-    let y_hi = step * y_ticks as f64;
-    let (pw, ph) = (w as f32 - left - right, h as f32 - top - bottom);
-    let px = |x: f64| left + ((x - x_lo) / (x_hi - x_lo)) as f32 * pw;
-    let py = |y: f64| top + (1.0 - (y / y_hi) as f32) * ph;
-    let mut paint = Paint {
-        anti_alias: true,
-        ..Paint::default()
-    };
-    let thin = Stroke {
-        width: 1.0,
-        ..Stroke::default()
-    };
-    // The averaging window, shaded.
-    if let Some((a, b)) = window {
-        let (x0, x1) = (px(a.max(x_lo)), px(b.min(x_hi)));
-        if let Some(rect) = tiny_skia::Rect::from_ltrb(x0, top, x1, top + ph) {
-            paint.set_color_rgba8(153, 153, 153, 40);
-            pixmap.fill_rect(rect, &paint, Transform::identity(), None);
-        }
-    }
-    // Frame, ticks and their labels (five intervals per axis).
-    paint.set_color_rgba8(200, 200, 200, 255);
-    for k in 0..=y_ticks.max(5) {
-        let x = x_lo + (k.min(5) as f64 / 5.0) * (x_hi - x_lo);
-        let y = k.min(y_ticks) as f64 * step;
-        for (a, b, c, d) in [
-            (px(x), top, px(x), top + ph),
-            (left, py(y), left + pw, py(y)),
-        ] {
-            let mut pb = PathBuilder::new();
-            pb.move_to(a, b);
-            pb.line_to(c, d);
-            if let Some(path) = pb.finish() {
-                pixmap.stroke_path(&path, &paint, &thin, Transform::identity(), None);
-            }
-        }
-        let xl = format!("{x:.4}")
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_owned();
-        let yl = format!("{y:.4}")
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_owned();
-        draw_text(
-            &mut pixmap,
-            px(x) - 4.0 * xl.len() as f32,
-            top + ph + 6.0,
-            &xl,
-            1,
-            (60, 60, 60),
-        );
-        draw_text(
-            &mut pixmap,
-            left - 6.0 - 8.0 * yl.len() as f32,
-            py(y) - 4.0,
-            &yl,
-            1,
-            (60, 60, 60),
-        );
-    }
-    draw_text(&mut pixmap, 8.0, 6.0, title, 1, (0, 0, 0));
-    draw_text(&mut pixmap, 8.0, 20.0, subtitle, 1, (85, 85, 85));
-    draw_text(
-        &mut pixmap,
-        left + pw / 2.0 - 4.0 * x_label.len() as f32,
-        h as f32 - 22.0,
-        x_label,
-        1,
-        (0, 0, 0),
-    );
-    draw_text(&mut pixmap, 8.0, 34.0, y_label, 1, (0, 0, 0));
-    let line = Stroke {
-        width: 1.5,
-        ..Stroke::default()
-    };
-    for (k, (label, pts)) in series.iter().enumerate() {
-        let (r, g, b) = palette(k);
-        paint.set_color_rgba8(r, g, b, 255);
-        let mut pb = PathBuilder::new();
-        for (i, (x, y)) in pts
-            .iter()
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-            .enumerate()
-        {
-            if i == 0 {
-                pb.move_to(px(*x), py(*y));
-            } else {
-                pb.line_to(px(*x), py(*y));
-            }
-        }
-        if let Some(path) = pb.finish() {
-            pixmap.stroke_path(&path, &paint, &line, Transform::identity(), None);
-        }
-        let ly = top + 8.0 + 18.0 * k as f32;
-        if let Some(rect) = Rect::from_xywh(left + pw + 12.0, ly + 3.0, 18.0, 2.0) {
-            pixmap.fill_rect(rect, &paint, Transform::identity(), None);
-        }
-        draw_text(&mut pixmap, left + pw + 36.0, ly, label, 1, (0, 0, 0));
-    }
-    pixmap
-        .encode_png()
-        .map_err(|e| format!("cannot encode PNG: {e}"))
-}
-
 /// A point of a plane: x, y, its colour, and its value.
 pub type PlanePoint = (f64, f64, (u8, u8, u8), f64);
 /// A segment between two points of a plane.
@@ -494,17 +355,10 @@ pub fn plane_png(p: &PlanePicture) -> Result<Vec<u8>, String> {
         .map_err(|e| format!("cannot encode PNG: {e}"))
 }
 
-fn fill_circle(pixmap: &mut Pixmap, paint: &Paint, x: f32, y: f32, radius: f32) {
+pub(crate) fn fill_circle(pixmap: &mut Pixmap, paint: &Paint, x: f32, y: f32, radius: f32) {
     if let Some(path) = PathBuilder::from_circle(x, y, radius) {
         pixmap.fill_path(&path, paint, FillRule::Winding, Transform::identity(), None);
     }
-}
-
-/// The colour of series `k`, the same as `io::svg::colour(k)`.
-fn palette(k: usize) -> (u8, u8, u8) {
-    let hex = crate::io::svg::colour(k).trim_start_matches('#');
-    let byte = |i: usize| u8::from_str_radix(hex.get(i..i + 2).unwrap_or("00"), 16).unwrap_or(0);
-    (byte(0), byte(2), byte(4))
 }
 
 /// The 8×8 glyph of a character (ASCII and the Greek letters); `?` for anything else.
@@ -521,7 +375,7 @@ fn glyph(c: char) -> [u8; 8] {
 
 /// Draw `text` with its top-left corner at (x, y), each font pixel `scale` pixels square;
 /// returns the x just after the text.
-fn draw_text(
+pub(crate) fn draw_text(
     pixmap: &mut Pixmap,
     x: f32,
     y: f32,
@@ -551,9 +405,29 @@ fn draw_text(
     left
 }
 
-/// The text as the bitmap font draws it: its γ reads like a v, so it is spelled.
-fn spelled(text: &str) -> String {
-    text.replace('γ', "gamma")
+/// The text as the bitmap font draws it: its γ reads like a v, so it is spelled, and the
+/// signs it lacks are written in ASCII.
+pub(crate) fn spelled(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            'γ' => out.push_str("gamma"),
+            '±' => out.push_str("+/-"),
+            '−' | '–' | '—' => out.push('-'),
+            '≤' => out.push_str("<="),
+            '≥' => out.push_str(">="),
+            '∝' => out.push('~'),
+            '√' => out.push_str("sqrt"),
+            '²' => out.push_str("^2"),
+            '·' => out.push('.'),
+            '×' => out.push('x'),
+            '§' => out.push('S'),
+            'í' => out.push('i'),
+            'é' => out.push('e'),
+            other => out.push(other),
+        }
+    }
+    out
 }
 
 /// `line` broken into lines of at most `columns` characters, after a comma where it can be
@@ -594,6 +468,14 @@ mod tests {
         assert_eq!(glyph(' '), [0; 8]);
         assert_ne!(glyph('γ'), glyph('?'));
         assert_eq!(glyph('€'), glyph('?'));
+    }
+
+    #[test]
+    fn signs_the_font_lacks_are_spelled_in_ascii() {
+        assert_eq!(
+            spelled("Ramírez: e ∝ v², −0.1 ± 0.2, γ_b ≤ 0.1"),
+            "Ramirez: e ~ v^2, -0.1 +/- 0.2, gamma_b <= 0.1"
+        );
     }
 
     #[test]

@@ -561,8 +561,7 @@ pub fn plot_run(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, String> 
         write_atomic(&path, svg.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
         written.push(path);
         // The same figure as a picture.
-        let png =
-            crate::io::picture::line_chart_png(&title, &subtitle, "t/P", y_label, &series, window)?;
+        let png = crate::study::plot::timeseries_png(&series, y_label, &title, &subtitle, window)?;
         let path = out.join(file.replace(".svg", ".png"));
         write_atomic(&path, &png).map_err(|e| format!("{}: {e}", path.display()))?;
         written.push(path);

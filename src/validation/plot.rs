@@ -1,7 +1,8 @@
-//! SVG plots for the validation report: references as lines, engine measurements as
-//! markers, linear or logarithmic axes, a legend.
+//! Plots for the validation report, SVG and PNG from one [`Figure`]: references as lines,
+//! engine measurements as markers, linear or logarithmic axes, a legend.
 
 use super::Figure;
+use crate::io::chart::{self, chart_png, ChartAxis, ChartPicture, ChartSeries, Marker};
 use crate::io::svg::{self, escape};
 use std::fmt::Write;
 
@@ -86,8 +87,8 @@ impl Axis {
     }
 }
 
-/// The figure as an SVG document.
-pub fn svg(figure: &Figure) -> String {
+/// The figure's two axes, over every point of every series.
+fn axes(figure: &Figure) -> (Axis, Axis) {
     let xs = figure
         .series
         .iter()
@@ -96,8 +97,56 @@ pub fn svg(figure: &Figure) -> String {
         .series
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.1));
-    let x_axis = Axis::new(xs, figure.log_x);
-    let y_axis = Axis::new(ys, figure.log_y);
+    (Axis::new(xs, figure.log_x), Axis::new(ys, figure.log_y))
+}
+
+/// The figure as a PNG: the same axes, ticks, lines, markers and legend as [`svg`].
+pub fn png(figure: &Figure) -> Result<Vec<u8>, String> {
+    let (x_axis, y_axis) = axes(figure);
+    // A value a logarithmic axis cannot show maps to NaN and is left out, as in the SVG.
+    let on = |axis: &Axis, v: f64| {
+        if axis.log && v <= 0.0 {
+            f64::NAN
+        } else {
+            axis.fraction(v)
+        }
+    };
+    let (fx, fy) = (|v| on(&x_axis, v), |v| on(&y_axis, v));
+    let series: Vec<ChartSeries> = figure
+        .series
+        .iter()
+        .enumerate()
+        .map(|(k, s)| ChartSeries {
+            label: s.label.clone(),
+            colour: chart::rgb(svg::colour(k)),
+            points: s.points.clone(),
+            errors: None,
+            line: s.line,
+            marker: if s.line { Marker::None } else { Marker::Open },
+        })
+        .collect();
+    chart_png(&ChartPicture {
+        title: &figure.title,
+        subtitle: "",
+        x: ChartAxis {
+            label: &figure.x_label,
+            fraction: &fx,
+            ticks: x_axis.ticks(),
+        },
+        y: ChartAxis {
+            label: &figure.y_label,
+            fraction: &fy,
+            ticks: y_axis.ticks(),
+        },
+        series: &series,
+        window: None,
+        note: "",
+    })
+}
+
+/// The figure as an SVG document.
+pub fn svg(figure: &Figure) -> String {
+    let (x_axis, y_axis) = axes(figure);
     let plot_w = WIDTH - LEFT - RIGHT;
     let plot_h = HEIGHT - TOP - BOTTOM;
     let px = |x: f64| LEFT + x_axis.fraction(x) * plot_w;

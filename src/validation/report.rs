@@ -58,7 +58,7 @@ pub(crate) fn row(check: &Check) -> String {
     )
 }
 
-/// Write `README.md` and the SVG figures into `dir`. Returns whether every case passed.
+/// Write `README.md` and the figures (SVG and PNG) into `dir`. Returns whether every case passed.
 pub fn write_report(
     dir: &Path,
     results: &[(CaseReport, f64)],
@@ -147,6 +147,9 @@ pub fn write_report(
         }
         for f in &r.figures {
             crate::io::atomic::write_atomic(&dir.join(&f.file), super::plot::svg(f).as_bytes())?;
+            let png = super::plot::png(f)
+                .map_err(|e| std::io::Error::other(format!("{}: {e}", f.file)))?;
+            crate::io::atomic::write_atomic(&dir.join(f.file.replace(".svg", ".png")), &png)?;
             let _ = writeln!(md, "\n![{}]({})", f.title, f.file);
         }
     }

@@ -375,6 +375,8 @@ fn validate_writes_a_report_with_every_case() {
     }
     assert!(!md.contains("FAIL"));
     assert!(dir.join("oblique-synchronized.svg").exists());
+    let png = std::fs::read(dir.join("oblique-synchronized.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG", "the validation figure as a picture");
 }
 
 #[test]

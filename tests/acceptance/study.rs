@@ -226,6 +226,16 @@ fn plot_draws_every_quantity_from_the_results_alone() {
         );
         // Three amplitudes, each a mean of two seeds with an error bar.
         assert_eq!(svg.matches("<circle").count(), 3, "{name}");
+        // The same figure as a picture, its curve in the SVG's colour.
+        let png = std::fs::read(dir.join(name.replace(".svg", ".png"))).unwrap();
+        let picture = tiny_skia::Pixmap::decode_png(&png).expect("a PNG");
+        let colour = swirl::io::svg::colour(0);
+        let ink = picture
+            .pixels()
+            .iter()
+            .filter(|p| format!("#{:02x}{:02x}{:02x}", p.red(), p.green(), p.blue()) == colour)
+            .count();
+        assert!(ink > 50, "{name}: {ink} pixels of the curve's colour");
     }
     let empty = scratch("plot-empty");
     std::fs::create_dir_all(&empty).unwrap();

@@ -10,14 +10,14 @@ pub struct CurvePoint {
     pub error: Option<f64>,
 }
 
-/// Lines of `quantity` against `x`, one per value of `series`, with error bars.
-pub fn curves_svg(
+/// The curves of a figure: for each value of `series` (in ascending order) its points of
+/// `quantity` against `x`, each a cell's mean with its error bar; and the figure's scales.
+fn curve_lines(
     rows: &[ResultRow],
     x: &str,
     series: &str,
     quantity: &str,
-    title: &str,
-) -> String {
+) -> (Vec<(f64, Vec<CurvePoint>)>, Scale, Scale) {
     let mut groups: BTreeMap<i64, (f64, BTreeMap<i64, Vec<&ResultRow>>)> = BTreeMap::new();
     for r in rows {
         let (Some(s), Some(xv)) = (r.get(series), r.get(x)) else {
@@ -58,6 +58,18 @@ pub fn curves_svg(
         lo: 0.0,
         hi: (top * 1.1).clamp(0.1, 1.05),
     };
+    (curves, xs, ys)
+}
+
+/// Lines of `quantity` against `x`, one per value of `series`, with error bars.
+pub fn curves_svg(
+    rows: &[ResultRow],
+    x: &str,
+    series: &str,
+    quantity: &str,
+    title: &str,
+) -> String {
+    let (curves, xs, ys) = curve_lines(rows, x, series, quantity);
     let mut out = String::new();
     let (plot_w, plot_h) = frame(
         &mut out,
@@ -111,4 +123,48 @@ pub fn curves_svg(
     );
     svg::close(&mut out);
     out
+}
+
+/// [`curves_svg`] as a PNG: the same curves, error bars, scales and legend.
+pub fn curves_png(
+    rows: &[ResultRow],
+    x: &str,
+    series: &str,
+    quantity: &str,
+    title: &str,
+) -> Result<Vec<u8>, String> {
+    let (curves, xs, ys) = curve_lines(rows, x, series, quantity);
+    let lines: Vec<ChartSeries> = curves
+        .iter()
+        .enumerate()
+        .map(|(k, (s, points))| ChartSeries {
+            label: format!("{} = {}", key_label(series), tick_label(*s)),
+            colour: chart::rgb(svg::colour(k)),
+            points: points.iter().map(|p| (p.x, p.y)).collect(),
+            errors: points
+                .iter()
+                .any(|p| p.error.is_some())
+                .then(|| points.iter().map(|p| p.error.unwrap_or(0.0)).collect()),
+            line: true,
+            marker: Marker::Filled,
+        })
+        .collect();
+    let (fx, fy) = (|v| xs.fraction(v), |v| ys.fraction(v));
+    chart_png(&ChartPicture {
+        title,
+        subtitle: &fidelity_line(rows),
+        x: ChartAxis {
+            label: key_label(x),
+            fraction: &fx,
+            ticks: chart_ticks(&xs),
+        },
+        y: ChartAxis {
+            label: key_label(quantity),
+            fraction: &fy,
+            ticks: chart_ticks(&ys),
+        },
+        series: &lines,
+        window: None,
+        note: "error bars: 1 s.e.",
+    })
 }

@@ -4,6 +4,7 @@
 //! each kind of figure has its file.
 
 use crate::analysis::statistics;
+use crate::io::chart::{self, chart_png, ChartAxis, ChartPicture, ChartSeries, Marker};
 use crate::io::svg::{self, escape};
 use crate::study::{PlotKind, PlotSpec, ResultRow};
 use std::collections::BTreeMap;
@@ -113,6 +114,11 @@ impl Scale {
         }
         out
     }
+}
+
+/// A scale's ticks with the labels the SVG gives them, for the PNG twin of a figure.
+fn chart_ticks(s: &Scale) -> Vec<(f64, String)> {
+    s.ticks().into_iter().map(|t| (t, tick_label(t))).collect()
 }
 
 fn tick_label(t: f64) -> String {
@@ -281,6 +287,10 @@ pub fn figures_refined(
                     name: format!("{q}.svg"),
                     contents: curves_svg(rows, &x, &series, q, title).into_bytes(),
                 });
+                files.push(FigureFile {
+                    name: format!("{q}.png"),
+                    contents: curves_png(rows, &x, &series, q, title)?,
+                });
             }
         }
         PlotKind::Diagram => {
@@ -318,6 +328,10 @@ pub fn figures_refined(
             files.push(FigureFile {
                 name: "seeds.svg".into(),
                 contents: seeds_svg(rows, title).into_bytes(),
+            });
+            files.push(FigureFile {
+                name: "seeds.png".into(),
+                contents: seeds_png(rows, title)?,
             });
             files.push(FigureFile {
                 name: "seeds.md".into(),

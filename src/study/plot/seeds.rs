@@ -151,3 +151,81 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
     svg::close(&mut out);
     out
 }
+
+/// [`seeds_svg`] as a PNG: each seed a ring, the mean a disk with ± one seed sd, per state
+/// point, on the same axes.
+pub fn seeds_png(rows: &[ResultRow], title: &str) -> Result<Vec<u8>, String> {
+    let hex = seed_stats(rows, "f_hex");
+    let sq = seed_stats(rows, "f_sq");
+    let n = hex.len().max(1) as f64;
+    let xs = Scale {
+        lo: -0.5,
+        hi: n - 0.5,
+    };
+    let ys = Scale { lo: 0.0, hi: 1.0 };
+    // The seeds sit 8 pixels left of their mean, as in the SVG (a plot 530 pixels wide).
+    let beside = 8.0 / 530.0 * (xs.hi - xs.lo);
+    let mut series = Vec::new();
+    for (k, (quantity, stats, colour)) in [
+        ("f_hex", &hex, svg::PALETTE[2]),
+        ("f_sq", &sq, svg::PALETTE[1]),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let shift = if k == 0 { -0.12 } else { 0.12 };
+        let colour = chart::rgb(colour);
+        series.push(ChartSeries {
+            label: quantity.to_string(),
+            colour,
+            points: stats
+                .iter()
+                .enumerate()
+                .map(|(i, s)| (i as f64 + shift, s.mean))
+                .collect(),
+            errors: Some(stats.iter().map(|s| s.sd).collect()),
+            line: false,
+            marker: Marker::Filled,
+        });
+        series.push(ChartSeries {
+            label: format!("{quantity}, each seed"),
+            colour,
+            points: stats
+                .iter()
+                .enumerate()
+                .flat_map(|(i, s)| {
+                    rows.iter()
+                        .filter(move |r| state_point(r) == s.point)
+                        .map(move |r| (i as f64 + shift - beside, r.get(quantity).unwrap_or(0.0)))
+                })
+                .collect(),
+            errors: None,
+            line: false,
+            marker: Marker::Open,
+        });
+    }
+    let names: Vec<&str> = hex.iter().map(|s| s.point.as_str()).collect();
+    let x_ticks = distinguishing_labels(&names)
+        .into_iter()
+        .enumerate()
+        .map(|(i, label)| (i as f64, label))
+        .collect();
+    let (fx, fy) = (|v| xs.fraction(v), |v| ys.fraction(v));
+    chart_png(&ChartPicture {
+        title,
+        subtitle: &fidelity_line(rows),
+        x: ChartAxis {
+            label: "state point",
+            fraction: &fx,
+            ticks: x_ticks,
+        },
+        y: ChartAxis {
+            label: "fraction",
+            fraction: &fy,
+            ticks: chart_ticks(&ys),
+        },
+        series: &series,
+        window: None,
+        note: "bars: ±1 sd over seeds",
+    })
+}

@@ -11,16 +11,7 @@ pub fn timeseries_svg(
     subtitle: &str,
     window: Option<(f64, f64)>,
 ) -> String {
-    let points = || series.iter().flat_map(|(_, p)| p.iter());
-    let xs = Scale::of(points().map(|p| p.0));
-    let top = points()
-        .map(|p| p.1)
-        .filter(|v| v.is_finite())
-        .fold(0.0f64, f64::max);
-    let ys = Scale {
-        lo: 0.0,
-        hi: if top > 0.0 { top * 1.08 } else { 1.0 },
-    };
+    let (xs, ys) = timeseries_scales(series);
     let mut out = String::new();
     let (plot_w, plot_h) = frame(&mut out, title, subtitle, Some(&xs), &ys, "t/P", y_label);
     let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
@@ -50,4 +41,61 @@ pub fn timeseries_svg(
     }
     svg::close(&mut out);
     out
+}
+
+/// The axes of a time-series panel: x over the samples, y from 0 to 8 % above the largest
+/// value.
+fn timeseries_scales(series: &[(&str, Vec<(f64, f64)>)]) -> (Scale, Scale) {
+    let points = || series.iter().flat_map(|(_, p)| p.iter());
+    let xs = Scale::of(points().map(|p| p.0));
+    let top = points()
+        .map(|p| p.1)
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max);
+    let ys = Scale {
+        lo: 0.0,
+        hi: if top > 0.0 { top * 1.08 } else { 1.0 },
+    };
+    (xs, ys)
+}
+
+/// [`timeseries_svg`] as a PNG: the same scales, ticks, lines and shaded window.
+pub fn timeseries_png(
+    series: &[(&str, Vec<(f64, f64)>)],
+    y_label: &str,
+    title: &str,
+    subtitle: &str,
+    window: Option<(f64, f64)>,
+) -> Result<Vec<u8>, String> {
+    let (xs, ys) = timeseries_scales(series);
+    let lines: Vec<ChartSeries> = series
+        .iter()
+        .enumerate()
+        .map(|(k, (label, points))| ChartSeries {
+            label: label.to_string(),
+            colour: chart::rgb(svg::colour(k)),
+            points: points.clone(),
+            errors: None,
+            line: true,
+            marker: Marker::None,
+        })
+        .collect();
+    let (fx, fy) = (|v| xs.fraction(v), |v| ys.fraction(v));
+    chart_png(&ChartPicture {
+        title,
+        subtitle,
+        x: ChartAxis {
+            label: "t/P",
+            fraction: &fx,
+            ticks: chart_ticks(&xs),
+        },
+        y: ChartAxis {
+            label: y_label,
+            fraction: &fy,
+            ticks: chart_ticks(&ys),
+        },
+        series: &lines,
+        window,
+        note: "",
+    })
 }
