@@ -35,7 +35,7 @@ pub struct ChartSeries {
 /// ticks with their labels.
 pub struct ChartAxis<'a> {
     pub label: &'a str,
-    pub fraction: &'a dyn Fn(f64) -> f64,
+    pub fraction: Box<dyn Fn(f64) -> f64 + 'a>,
     pub ticks: Vec<(f64, String)>,
 }
 
@@ -244,12 +244,12 @@ mod tests {
             subtitle: "s",
             x: ChartAxis {
                 label: "x",
-                fraction: &linear,
+                fraction: Box::new(linear),
                 ticks: vec![(0.0, "0".into()), (10.0, "10".into())],
             },
             y: ChartAxis {
                 label: "y",
-                fraction: &log,
+                fraction: Box::new(log),
                 ticks: vec![(1.0, "1e0".into()), (100.0, "1e2".into())],
             },
             series: &series,

@@ -111,7 +111,6 @@ pub fn png(figure: &Figure) -> Result<Vec<u8>, String> {
             axis.fraction(v)
         }
     };
-    let (fx, fy) = (|v| on(&x_axis, v), |v| on(&y_axis, v));
     let series: Vec<ChartSeries> = figure
         .series
         .iter()
@@ -125,23 +124,24 @@ pub fn png(figure: &Figure) -> Result<Vec<u8>, String> {
             marker: if s.line { Marker::None } else { Marker::Open },
         })
         .collect();
-    chart_png(&ChartPicture {
+    let picture = ChartPicture {
         title: &figure.title,
         subtitle: "",
         x: ChartAxis {
             label: &figure.x_label,
-            fraction: &fx,
+            fraction: Box::new(|v| on(&x_axis, v)),
             ticks: x_axis.ticks(),
         },
         y: ChartAxis {
             label: &figure.y_label,
-            fraction: &fy,
+            fraction: Box::new(|v| on(&y_axis, v)),
             ticks: y_axis.ticks(),
         },
         series: &series,
         window: None,
         note: "",
-    })
+    };
+    chart_png(&picture)
 }
 
 /// The figure as an SVG document.

@@ -149,22 +149,14 @@ pub fn curves_png(
             marker: Marker::Filled,
         })
         .collect();
-    let (fx, fy) = (|v| xs.fraction(v), |v| ys.fraction(v));
-    chart_png(&ChartPicture {
+    let picture = ChartPicture {
         title,
         subtitle: &fidelity_line(rows),
-        x: ChartAxis {
-            label: key_label(x),
-            fraction: &fx,
-            ticks: chart_ticks(&xs),
-        },
-        y: ChartAxis {
-            label: key_label(quantity),
-            fraction: &fy,
-            ticks: chart_ticks(&ys),
-        },
+        x: chart_axis(key_label(x), &xs),
+        y: chart_axis(key_label(quantity), &ys),
         series: &lines,
         window: None,
         note: "error bars: 1 s.e.",
-    })
+    };
+    chart_png(&picture)
 }

@@ -116,9 +116,18 @@ impl Scale {
     }
 }
 
-/// A scale's ticks with the labels the SVG gives them, for the PNG twin of a figure.
-fn chart_ticks(s: &Scale) -> Vec<(f64, String)> {
-    s.ticks().into_iter().map(|t| (t, tick_label(t))).collect()
+/// A scale as the PNG twin of a figure draws it: the same mapping, and the ticks with the
+/// labels the SVG gives them.
+fn chart_axis<'a>(label: &'a str, scale: &'a Scale) -> ChartAxis<'a> {
+    ChartAxis {
+        label,
+        fraction: Box::new(move |v| scale.fraction(v)),
+        ticks: scale
+            .ticks()
+            .into_iter()
+            .map(|t| (t, tick_label(t)))
+            .collect(),
+    }
 }
 
 fn tick_label(t: f64) -> String {

@@ -74,16 +74,40 @@ pub fn seed_table(rows: &[ResultRow]) -> String {
     t
 }
 
-/// Each seed as a dot, the mean with ± one seed-to-seed sd, per state point.
-pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
-    let hex = seed_stats(rows, "f_hex");
-    let sq = seed_stats(rows, "f_sq");
-    let n = hex.len().max(1) as f64;
+/// One quantity of the seed scatter: its statistics per state point, its colour, and how far
+/// its marks sit from the centre of each state point's slot.
+struct Scattered {
+    quantity: &'static str,
+    stats: Vec<SeedStats>,
+    colour: &'static str,
+    shift: f64,
+}
+
+/// The seed scatter of f_hex (left in each slot) and f_sq (right), the names of the state
+/// points, and the scales of the figure: one slot per state point, fractions from 0 to 1.
+fn seed_scatter(rows: &[ResultRow]) -> ([Scattered; 2], Vec<String>, Scale, Scale) {
+    let scattered = |quantity, colour, shift| Scattered {
+        quantity,
+        stats: seed_stats(rows, quantity),
+        colour,
+        shift,
+    };
+    let both = [
+        scattered("f_hex", svg::PALETTE[2], -0.12),
+        scattered("f_sq", svg::PALETTE[1], 0.12),
+    ];
+    let names: Vec<&str> = both[0].stats.iter().map(|s| s.point.as_str()).collect();
+    let labels = distinguishing_labels(&names);
     let xs = Scale {
         lo: -0.5,
-        hi: n - 0.5,
+        hi: labels.len().max(1) as f64 - 0.5,
     };
-    let ys = Scale { lo: 0.0, hi: 1.0 };
+    (both, labels, xs, Scale { lo: 0.0, hi: 1.0 })
+}
+
+/// Each seed as a dot, the mean with ± one seed-to-seed sd, per state point.
+pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
+    let (both, labels, xs, ys) = seed_scatter(rows);
     let mut out = String::new();
     let (plot_w, plot_h) = frame(
         &mut out,
@@ -96,14 +120,13 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
     );
     let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
     let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
-    for (k, (quantity, stats, colour)) in [
-        ("f_hex", &hex, svg::PALETTE[2]),
-        ("f_sq", &sq, svg::PALETTE[1]),
-    ]
-    .iter()
-    .enumerate()
-    {
-        let shift = if k == 0 { -0.12 } else { 0.12 };
+    for (k, scattered) in both.iter().enumerate() {
+        let Scattered {
+            quantity,
+            stats,
+            colour,
+            shift,
+        } = scattered;
         for (i, s) in stats.iter().enumerate() {
             let x = px(i as f64 + shift);
             for r in rows.iter().filter(|r| state_point(r) == s.point) {
@@ -132,8 +155,7 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
             ly + 4.0
         );
     }
-    let names: Vec<&str> = hex.iter().map(|s| s.point.as_str()).collect();
-    for (i, label) in distinguishing_labels(&names).iter().enumerate() {
+    for (i, label) in labels.iter().enumerate() {
         let _ = writeln!(
             out,
             r#"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="10">{}</text>"#,
@@ -155,25 +177,17 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
 /// [`seeds_svg`] as a PNG: each seed a ring, the mean a disk with ± one seed sd, per state
 /// point, on the same axes.
 pub fn seeds_png(rows: &[ResultRow], title: &str) -> Result<Vec<u8>, String> {
-    let hex = seed_stats(rows, "f_hex");
-    let sq = seed_stats(rows, "f_sq");
-    let n = hex.len().max(1) as f64;
-    let xs = Scale {
-        lo: -0.5,
-        hi: n - 0.5,
-    };
-    let ys = Scale { lo: 0.0, hi: 1.0 };
+    let (both, labels, xs, ys) = seed_scatter(rows);
     // The seeds sit 8 pixels left of their mean, as in the SVG (a plot 530 pixels wide).
     let beside = 8.0 / 530.0 * (xs.hi - xs.lo);
     let mut series = Vec::new();
-    for (k, (quantity, stats, colour)) in [
-        ("f_hex", &hex, svg::PALETTE[2]),
-        ("f_sq", &sq, svg::PALETTE[1]),
-    ]
-    .iter()
-    .enumerate()
+    for Scattered {
+        quantity,
+        stats,
+        colour,
+        shift,
+    } in &both
     {
-        let shift = if k == 0 { -0.12 } else { 0.12 };
         let colour = chart::rgb(colour);
         series.push(ChartSeries {
             label: quantity.to_string(),
@@ -204,28 +218,21 @@ pub fn seeds_png(rows: &[ResultRow], title: &str) -> Result<Vec<u8>, String> {
             marker: Marker::Open,
         });
     }
-    let names: Vec<&str> = hex.iter().map(|s| s.point.as_str()).collect();
-    let x_ticks = distinguishing_labels(&names)
+    // The state points are named under their slots, as in the SVG.
+    let mut x = chart_axis("state point", &xs);
+    x.ticks = labels
         .into_iter()
         .enumerate()
         .map(|(i, label)| (i as f64, label))
         .collect();
-    let (fx, fy) = (|v| xs.fraction(v), |v| ys.fraction(v));
-    chart_png(&ChartPicture {
+    let picture = ChartPicture {
         title,
         subtitle: &fidelity_line(rows),
-        x: ChartAxis {
-            label: "state point",
-            fraction: &fx,
-            ticks: x_ticks,
-        },
-        y: ChartAxis {
-            label: "fraction",
-            fraction: &fy,
-            ticks: chart_ticks(&ys),
-        },
+        x,
+        y: chart_axis("fraction", &ys),
         series: &series,
         window: None,
         note: "bars: ±1 sd over seeds",
-    })
+    };
+    chart_png(&picture)
 }

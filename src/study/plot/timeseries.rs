@@ -80,22 +80,14 @@ pub fn timeseries_png(
             marker: Marker::None,
         })
         .collect();
-    let (fx, fy) = (|v| xs.fraction(v), |v| ys.fraction(v));
-    chart_png(&ChartPicture {
+    let picture = ChartPicture {
         title,
         subtitle,
-        x: ChartAxis {
-            label: "t/P",
-            fraction: &fx,
-            ticks: chart_ticks(&xs),
-        },
-        y: ChartAxis {
-            label: y_label,
-            fraction: &fy,
-            ticks: chart_ticks(&ys),
-        },
+        x: chart_axis("t/P", &xs),
+        y: chart_axis(y_label, &ys),
         series: &lines,
         window,
         note: "",
-    })
+    };
+    chart_png(&picture)
 }
