@@ -101,7 +101,7 @@ enum Command {
     /// under other readings, q6 windows, cutoffs and neighbour conditions, and score each
     /// against the paper's reported numbers.
     #[command(
-        after_help = "Examples:\n  swirl sensitivity reports/paper/quick/dry-diagram --windows 0.03,0.05,0.07\n  swirl sensitivity reports/paper/paper/wet-maximum --readings all"
+        after_help = "Examples:\n  swirl sensitivity reports/paper/quick/dry-diagram --windows 0.03,0.05,0.07\n  swirl sensitivity reports/paper/paper/wet-maximum --readings all\n  swirl sensitivity reports/paper/paper/dry-maximum-fine reports/paper/paper/dry-damping-paper --readings all --maxima P:gamma_b"
     )]
     Sensitivity(SensitivityArgs),
     /// Run the physics cross-check against LAMMPS (two-body impacts and swirled state
@@ -246,6 +246,12 @@ struct SensitivityArgs {
     /// q6-value, nearest, two-stage, time-averaged, or `all`.
     #[arg(long, value_delimiter = ',')]
     readings: Vec<String>,
+    /// Where each curve of f_hex has its maximum and how it moves from one curve to the next
+    /// (`X:SERIES`, e.g. `P:gamma_b`; `X:SERIES:f_sq` for f_sq), under every rule: the maximum
+    /// set within two combined seed errors of the largest mean, as in
+    /// validation/paper/criteria.md.
+    #[arg(long, value_name = "X:SERIES")]
+    maxima: Option<String>,
     /// Write the table (Markdown) and the per-point numbers (CSV) here.
     #[arg(long, short)]
     out: Option<PathBuf>,

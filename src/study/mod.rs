@@ -1,8 +1,10 @@
 //! Studies of many state points: sweep files and their plan (`sweep_file`), running the
 //! points on all cores (`runner`), one point's keep / reclassify / resume policy (`point`),
-//! the figures (`plot`), the adaptive refinement of a contour (`refine`) and the classification sensitivity (`sensitivity`).
+//! the figures (`plot`), the adaptive refinement of a contour (`refine`), the classification sensitivity
+//! (`sensitivity`) and where its curves peak (`maxima`).
 
 pub mod folder;
+pub mod maxima;
 pub mod plot;
 pub mod point;
 pub mod refine;

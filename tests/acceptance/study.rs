@@ -300,6 +300,61 @@ fn sensitivity_reclassifies_the_kept_frames() {
     assert!(err.contains("window 0"), "{err}");
 }
 
+/// `--maxima A:N` places each curve's maximum from the seeds pooled per point: under the
+/// default rule the same set as the library's rule applied to the sweep's own results.
+#[test]
+fn sensitivity_places_the_maximum_of_each_curve() {
+    use swirl::study::maxima::{maximum_set, Level};
+    let dir = local_sweep("maxima");
+    let d = dir.to_str().unwrap();
+    let out = ok(&swirl(&[
+        "sensitivity",
+        d,
+        "--readings",
+        "coordination",
+        "--maxima",
+        "A:N",
+    ]));
+    assert!(
+        out.contains("## The maximum of f_hex against A, one curve per N"),
+        "{out}"
+    );
+    let results = rows(&dir);
+    let mut by_a: std::collections::BTreeMap<i64, Vec<f64>> = Default::default();
+    for r in &results {
+        by_a.entry((r.get("A").unwrap() * 1e6) as i64)
+            .or_default()
+            .push(r.f_hex);
+    }
+    let curve: Vec<Level> = by_a
+        .iter()
+        .map(|(a, v)| {
+            let m = v.iter().sum::<f64>() / v.len() as f64;
+            let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt();
+            Level {
+                x: *a as f64 / 1e6,
+                mean: m,
+                error: sd / (v.len() as f64).sqrt(),
+            }
+        })
+        .collect();
+    let set: Vec<String> = maximum_set(&curve).iter().map(|a| a.to_string()).collect();
+    let n = results[0].get("N").unwrap();
+    assert!(
+        out.contains(&format!("{n}: {{{}}};", set.join(", "))),
+        "{set:?} in {out}"
+    );
+    let err = failed(&swirl(&[
+        "sensitivity",
+        d,
+        "--readings",
+        "all",
+        "--maxima",
+        "A",
+    ]));
+    assert!(err.contains("X:SERIES"), "{err}");
+}
+
 /// Every finished sweep point keeps an order record; without its frames the record gives
 /// every named reading exactly as the frames did, and a fresh checkout (records, no frames)
 /// can still be read under a new rule, by `swirl sensitivity` and by a sweep with a new

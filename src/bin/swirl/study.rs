@@ -384,6 +384,26 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<(), String> {
     let (pooled, states_csv) = states(&points, &classifiers);
     table.push('\n');
     table.push_str(&pooled);
+    if let Some(spec) = &args.maxima {
+        let parts: Vec<&str> = spec.split(':').collect();
+        let (x, series, quantity) = match parts[..] {
+            [x, series] => (x, series, "f_hex"),
+            [x, series, q @ ("f_hex" | "f_sq")] => (x, series, q),
+            _ => {
+                return Err(format!(
+                    "--maxima {spec}: expected X:SERIES or X:SERIES:f_hex|f_sq (e.g. P:gamma_b)"
+                ))
+            }
+        };
+        table.push('\n');
+        table.push_str(&swirl::study::maxima::maxima_table(
+            &points,
+            &classifiers,
+            x,
+            series,
+            quantity,
+        )?);
+    }
     print!("{table}");
     if let Some(out) = &args.out {
         fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
