@@ -124,8 +124,9 @@ pub fn curves(
     quantity: &str,
 ) -> Result<Vec<(f64, Vec<Level>)>, String> {
     let key = |v: f64| (v * 1e9).round() as i64;
-    let mut cells: BTreeMap<i64, (f64, BTreeMap<i64, (f64, Vec<&PointFractions>)>)> =
-        BTreeMap::new();
+    // The runs of one x, keyed by x; the curves of one series value, keyed by that value.
+    type Runs<'a> = BTreeMap<i64, (f64, Vec<&'a PointFractions>)>;
+    let mut cells: BTreeMap<i64, (f64, Runs)> = BTreeMap::new();
     for p in points {
         let value = |name: &str| {
             p.row
