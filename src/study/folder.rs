@@ -365,6 +365,14 @@ fn snapshot_panel(
     let mut tiles: Vec<Vec<Option<crate::study::plot::Tile>>> = Vec::new();
     for row in rows {
         let point_dir = dir.join("points").join(&row.point);
+        if !point_dir.is_dir() {
+            return Err(format!(
+                "{}: not here; the snapshot panels are drawn from each point's snapshots, which \
+                 this folder does not keep (the figure already in it was drawn where they were; \
+                 rerun the sweep to draw it again)",
+                point_dir.display()
+            ));
+        }
         let config = point_config(&point_dir)?;
         let mut line = Vec::new();
         for &cycle in &cycles {

@@ -590,5 +590,17 @@ fn a_snapshot_panel_labels_the_seeds_of_one_state_point() {
     // Two rows of two snapshots each.
     assert_eq!(svg.matches("<image").count(), 4);
     assert!(svg.contains("A = 2, seed 1") && svg.contains("A = 2, seed 2"));
+    // A committed folder keeps the panel but not the points it was drawn from: redrawing it
+    // says so, and leaves the figure there as it was.
+    std::fs::remove_dir_all(out.join("points")).unwrap();
+    let err = failed(&swirl(&["plot", o]));
+    assert!(
+        err.contains("not here") && err.contains("rerun the sweep"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("snapshots.svg")).unwrap(),
+        svg
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
