@@ -27,26 +27,43 @@ pub fn colour_of(v: f64) -> String {
     format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
 }
 
+/// One diagram: what both its SVG and its PNG are drawn from.
+pub struct Diagram<'a> {
+    pub rows: &'a [ResultRow],
+    pub x: &'a str,
+    pub y: &'a str,
+    pub quantity: &'a str,
+    pub title: String,
+    /// Where the ordered fraction `f_hex + f_sq` gets a dashed line.
+    pub contour: Option<f64>,
+    /// A refinement's crossings, marked with their errors.
+    pub refined: Option<&'a Refined>,
+}
+
+impl Diagram<'_> {
+    /// The state points' cells (seeds pooled) and the plane's two scales.
+    fn layout(&self) -> (Cells<'_>, Scale, Scale) {
+        let cells = diagram_cells(self.rows, self.x, self.y);
+        let xs = Scale::of(self.rows.iter().filter_map(|r| r.get(self.x)));
+        let ys = Scale::of(self.rows.iter().filter_map(|r| r.get(self.y)));
+        (cells, xs, ys)
+    }
+}
+
+/// The state points of a diagram by their (x, y) cell.
+type Cells<'a> = BTreeMap<(i64, i64), Vec<&'a ResultRow>>;
+
 /// The (x, y) plane with one coloured disk per state point (seed means), its value
 /// written inside, and a colour bar from 0 to 1.
 /// With `contour`, a dashed line where the ordered fraction `f_hex + f_sq` (seed means)
 /// crosses that value ([`contour_segments`]).
-pub fn diagram_svg(
-    rows: &[ResultRow],
-    x: &str,
-    y: &str,
-    quantity: &str,
-    title: &str,
-    contour: Option<f64>,
-    refined: Option<&Refined>,
-) -> String {
-    let cells = diagram_cells(rows, x, y);
-    let xs = Scale::of(rows.iter().filter_map(|r| r.get(x)));
-    let ys = Scale::of(rows.iter().filter_map(|r| r.get(y)));
+pub fn diagram_svg(d: &Diagram) -> String {
+    let &Diagram { rows, x, y, .. } = d;
+    let (cells, xs, ys) = d.layout();
     let mut out = String::new();
     let (plot_w, plot_h) = frame(
         &mut out,
-        title,
+        &d.title,
         &fidelity_line(rows),
         Some(&xs),
         &ys,
@@ -55,7 +72,7 @@ pub fn diagram_svg(
     );
     let radius = disk_radius(&cells, plot_w, plot_h);
     for cell_rows in cells.values() {
-        let (v, _) = cell(cell_rows, quantity);
+        let (v, _) = cell(cell_rows, d.quantity);
         let cx = LEFT + xs.fraction(cell_rows[0].get(x).unwrap_or(0.0)) * plot_w;
         let cy = TOP + (1.0 - ys.fraction(cell_rows[0].get(y).unwrap_or(0.0))) * plot_h;
         let text_colour = if v > 0.45 { "white" } else { "black" };
@@ -74,7 +91,7 @@ pub fn diagram_svg(
             );
         }
     }
-    if let Some(level) = contour {
+    if let Some(level) = d.contour {
         let to_px = |(px, py): (f64, f64)| {
             (
                 LEFT + xs.fraction(px) * plot_w,
@@ -83,7 +100,7 @@ pub fn diagram_svg(
         };
         // A refined map draws the dashed line on its coarse grid only (marching squares needs
         // whole squares) and marks each refined crossing with its error.
-        let coarse = coarse_rows(rows, refined);
+        let coarse = coarse_rows(rows, d.refined);
         for (a, b) in contour_segments(&coarse, x, y, level) {
             let ((x0, y0), (x1, y1)) = (to_px(a), to_px(b));
             let _ = writeln!(
@@ -91,7 +108,7 @@ pub fn diagram_svg(
                 r##"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x1:.1}" y2="{y1:.1}" stroke="#c00" stroke-width="2" stroke-dasharray="6 4"/>"##
             );
         }
-        let legend = match refined {
+        let legend = match d.refined {
             Some(r) => {
                 for m in r.marks(x, y) {
                     let (cx, cy) = to_px((m.x, m.y));
@@ -158,7 +175,7 @@ pub fn diagram_svg(
         r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
         bx + 9.0,
         TOP - 8.0,
-        escape(key_label(quantity))
+        escape(key_label(d.quantity))
     );
     svg::close(&mut out);
     out
@@ -329,29 +346,16 @@ impl Refined {
 
 /// The PNG of [`diagram_svg`]'s figure: the same cells, colours, dashed line and refined
 /// crossings, drawn by `io::picture::plane_png` (760 × 500, the bitmap font).
-pub fn diagram_png(
-    rows: &[ResultRow],
-    x: &str,
-    y: &str,
-    quantity: &str,
-    title: &str,
-    contour: Option<f64>,
-    refined: Option<&Refined>,
-) -> Result<Vec<u8>, String> {
-    let cells = diagram_cells(rows, x, y);
-    let xs = Scale::of(rows.iter().filter_map(|r| r.get(x)));
-    let ys = Scale::of(rows.iter().filter_map(|r| r.get(y)));
+pub fn diagram_png(d: &Diagram) -> Result<Vec<u8>, String> {
+    let &Diagram { rows, x, y, .. } = d;
+    let (cells, xs, ys) = d.layout();
     let (plot_w, plot_h) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
     let radius = disk_radius(&cells, plot_w, plot_h);
-    let rgb = |v: f64| {
-        let hex = colour_of(v);
-        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).unwrap_or(0);
-        (byte(1), byte(3), byte(5))
-    };
+    let rgb = |v: f64| chart::rgb(&colour_of(v));
     let points: Vec<crate::io::picture::PlanePoint> = cells
         .values()
         .map(|c| {
-            let (v, _) = cell(c, quantity);
+            let (v, _) = cell(c, d.quantity);
             (
                 c[0].get(x).unwrap_or(0.0),
                 c[0].get(y).unwrap_or(0.0),
@@ -361,11 +365,11 @@ pub fn diagram_png(
         })
         .collect();
     let (mut dashed, mut marks, mut note) = (Vec::new(), Vec::new(), String::new());
-    if let Some(level) = contour {
-        let coarse = coarse_rows(rows, refined);
+    if let Some(level) = d.contour {
+        let coarse = coarse_rows(rows, d.refined);
         dashed = contour_segments(&coarse, x, y, level);
         note = format!("dashed: f_hex + f_sq = {level}");
-        if let Some(r) = refined {
+        if let Some(r) = d.refined {
             for m in r.marks(x, y) {
                 let bar = m.error.map(|e| {
                     if m.along_x {
@@ -383,7 +387,7 @@ pub fn diagram_png(
         }
     }
     crate::io::picture::plane_png(&crate::io::picture::PlanePicture {
-        title,
+        title: &d.title,
         subtitle: &fidelity_line(rows),
         note: &note,
         x_label: key_label(x),
@@ -397,19 +401,15 @@ pub fn diagram_png(
         dashed: &dashed,
         marks: &marks,
         colour: &rgb,
-        colour_label: key_label(quantity),
+        colour_label: key_label(d.quantity),
     })
 }
 
 /// The diagram's cells: the rows at each (x, y), keyed by the coordinates to 1e-6 (a cell's
 /// value is its seed mean, [`cell`]).
-fn diagram_cells<'a>(
-    rows: &'a [ResultRow],
-    x: &str,
-    y: &str,
-) -> BTreeMap<(i64, i64), Vec<&'a ResultRow>> {
+fn diagram_cells<'a>(rows: &'a [ResultRow], x: &str, y: &str) -> Cells<'a> {
     let key = |v: f64| (v * 1e6).round() as i64;
-    let mut cells: BTreeMap<(i64, i64), Vec<&ResultRow>> = BTreeMap::new();
+    let mut cells: Cells = BTreeMap::new();
     for r in rows {
         if let (Some(xv), Some(yv)) = (r.get(x), r.get(y)) {
             cells.entry((key(xv), key(yv))).or_default().push(r);
@@ -420,7 +420,7 @@ fn diagram_cells<'a>(
 
 /// The radius of the cells' disks in a plane of `plot_w` × `plot_h` pixels: 0.42 of the
 /// spacing of the distinct x and y values, between 4 and 22 pixels.
-fn disk_radius(cells: &BTreeMap<(i64, i64), Vec<&ResultRow>>, plot_w: f64, plot_h: f64) -> f64 {
+fn disk_radius(cells: &Cells, plot_w: f64, plot_h: f64) -> f64 {
     let distinct = |f: &dyn Fn(&(i64, i64)) -> i64| {
         let mut v: Vec<i64> = cells.keys().map(f).collect();
         v.sort_unstable();

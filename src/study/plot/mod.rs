@@ -306,30 +306,22 @@ pub fn figures_refined(
             let x = need(&spec.x, "x")?;
             let y = need(&spec.y, "y")?;
             for q in &spec.quantities {
+                let diagram = Diagram {
+                    rows,
+                    x: &x,
+                    y: &y,
+                    quantity: q,
+                    title: format!("{title}: {q}"),
+                    contour: spec.ordered_contour,
+                    refined,
+                };
                 files.push(FigureFile {
                     name: format!("{q}.svg"),
-                    contents: diagram_svg(
-                        rows,
-                        &x,
-                        &y,
-                        q,
-                        &format!("{title}: {q}"),
-                        spec.ordered_contour,
-                        refined,
-                    )
-                    .into_bytes(),
+                    contents: diagram_svg(&diagram).into_bytes(),
                 });
                 files.push(FigureFile {
                     name: format!("{q}.png"),
-                    contents: diagram_png(
-                        rows,
-                        &x,
-                        &y,
-                        q,
-                        &format!("{title}: {q}"),
-                        spec.ordered_contour,
-                        refined,
-                    )?,
+                    contents: diagram_png(&diagram)?,
                 });
             }
         }
