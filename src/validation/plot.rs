@@ -71,15 +71,17 @@ impl Axis {
             let mut t = (self.lo / step).ceil() * step;
             let mut out = Vec::new();
             while t <= self.hi + 1e-9 * step {
-                let label = if step >= 1.0 && t.abs() < 1e6 {
-                    format!("{t:.0}")
-                } else if (1e-9..1e4).contains(&step) && t.abs() < 1e4 {
+                // A tick at zero reached from below reads 0, not -0.
+                let t0 = if t.abs() < 1e-9 * step { 0.0 } else { t };
+                let label = if step >= 1.0 && t0.abs() < 1e6 {
+                    format!("{t0:.0}")
+                } else if (1e-9..1e4).contains(&step) && t0.abs() < 1e4 {
                     let digits = (-step.log10().floor()).max(0.0) as usize;
-                    format!("{t:.digits$}")
+                    format!("{t0:.digits$}")
                 } else {
-                    format!("{t:.2e}")
+                    format!("{t0:.2e}")
                 };
-                out.push((t, label));
+                out.push((t0, label));
                 t += step;
             }
             out
@@ -271,4 +273,19 @@ pub fn svg(figure: &Figure) -> String {
     }
     svg::close(&mut out);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tick_at_zero_reached_from_below_reads_zero() {
+        // Padding puts the axis start just below 0, so the first tick is ceil(-small) = -0.
+        let axis = Axis::new([0.0, 20.0].into_iter(), false);
+        assert!(axis.lo < 0.0);
+        let ticks = axis.ticks();
+        assert_eq!(ticks[0].1, "0");
+        assert!(ticks[0].0.is_sign_positive());
+    }
 }
