@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Run a queue of paper-fidelity sweep slices in the background, a few at a time, niced.
+#
+#   scripts/paper-queue.sh QUEUE [WORKERS]     # WORKERS: default the number of cores
+#
+# QUEUE holds one slice per line, run in order as workers free up:
+#
+#   SWEEP K N          # shard K of N of validation/paper/SWEEP.toml (N = its point count
+#                      # runs one point per line, so the workers never wait for each other)
+#   SWEEP refine K N   # shard K of N of the refinement's current round (--refine; the round
+#                      # and its point count: swirl sweep SWEEP.toml --refine --estimate)
+#   # a comment        # and blank lines are skipped
+#
+# Every slice runs with --fidelity paper --jobs 1 --checkpoint-every 10 into
+# $SCRATCH/SWEEP (default target/records/SWEEP), with a copy of the binary taken at the start
+# ($SCRATCH/swirl.bin), so that rebuilding the project does not change a running study.
+# Before the first slice of a sweep runs, the points already committed under
+# reports/paper/paper/SWEEP/points/ are copied into its scratch folder: they count as
+# finished and are not run again. An interrupted point continues from its checkpoint when
+# the same command runs again. The log is $SCRATCH/queue.log; scripts/paper-land.sh SWEEP
+# copies the finished points into the report.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+[ $# -ge 1 ] || { sed -n 2,21p "$0"; exit 2; }
+queue_file=$1
+workers=${2:-$(nproc)}
+scratch=${SCRATCH:-target/records}
+[ -f "$queue_file" ] || { echo "$queue_file: no such queue file"; exit 2; }
+mkdir -p "$scratch"
+cargo build --release --quiet || exit 1
+cp target/release/swirl "$scratch/swirl.bin"
+swirl=$scratch/swirl.bin
+log=$scratch/queue.log
+pending=$scratch/queue.pending
+grep -vE '^[[:space:]]*(#|$)' "$queue_file" > "$pending"
+
+# Copy the committed points of SWEEP into its scratch folder, once.
+seed_scratch() {
+    local name=$1 point
+    [ -d "reports/paper/paper/$name/points" ] || return 0
+    for point in reports/paper/paper/"$name"/points/*/; do
+        point=${point%/}
+        [ -f "$point/summary.json" ] || continue
+        local dest=$scratch/$name/points/$(basename "$point")
+        [ -f "$dest/summary.json" ] && continue
+        mkdir -p "$dest" && cp "$point"/* "$dest/"
+    done
+}
+
+# Take the first pending line, under a lock; empty when none is left.
+next_slice() {
+    (
+        flock 9
+        head -n 1 "$pending"
+        sed -i 1d "$pending"
+    ) 9>"$pending.lock"
+}
+
+worker() {
+    local line name k n refine
+    while line=$(next_slice) && [ -n "$line" ]; do
+        read -r name k n refine <<<"$line"
+        if [ "$k" = refine ]; then
+            k=$n n=$refine refine=--refine
+        else
+            refine=
+        fi
+        if [ ! -f "validation/paper/$name.toml" ] || [ -z "$n" ]; then
+            echo "$(date -u +%FT%TZ) skipped: '$line' (want: SWEEP [refine] K N)" >>"$log"
+            continue
+        fi
+        ( flock 8; seed_scratch "$name" ) 8>"$scratch/seed.lock"
+        echo "$(date -u +%FT%TZ) start $name ${refine:+refine }$k/$n" >>"$log"
+        nice -n 10 "$swirl" sweep "validation/paper/$name.toml" $refine --fidelity paper \
+            --jobs 1 --checkpoint-every 10 --shard "$k/$n" --out "$scratch/$name" >>"$log" 2>&1
+        local rc=$?
+        echo "$(date -u +%FT%TZ) end $name ${refine:+refine }$k/$n (exit $rc)" >>"$log"
+    done
+}
+
+for _ in $(seq "$workers"); do
+    worker &
+done
+wait
