@@ -101,7 +101,7 @@ enum Command {
     /// under other readings, q6 windows, cutoffs and neighbour conditions, and score each
     /// against the paper's reported numbers.
     #[command(
-        after_help = "Examples:\n  swirl sensitivity reports/paper/quick/dry-diagram --windows 0.03,0.05,0.07\n  swirl sensitivity reports/paper/paper/wet-maximum --readings all\n  swirl sensitivity reports/paper/paper/dry-maximum-fine reports/paper/paper/dry-damping-paper --readings all --maxima P:gamma_b"
+        after_help = "Examples:\n  swirl sensitivity reports/paper/quick/dry-diagram --windows 0.03,0.05,0.07\n  swirl sensitivity reports/paper/paper/wet-maximum --readings all\n  swirl sensitivity reports/paper/paper/dry-maximum-fine reports/paper/paper/dry-damping-paper --readings all --maxima P:gamma_b\n  swirl sensitivity reports/paper/paper/dry-diagram reports/paper/paper/wet-diagram --readings all --regions"
     )]
     Sensitivity(SensitivityArgs),
     /// Run the physics cross-check against LAMMPS (two-body impacts and swirled state
@@ -252,6 +252,12 @@ struct SensitivityArgs {
     /// validation/paper/criteria.md.
     #[arg(long, value_name = "X:SERIES")]
     maxima: Option<String>,
+    /// The folders are (P, A) maps made with `swirl sweep --refine` (one dry, one wet): under
+    /// every rule, the verdicts on their regions (where the disordered and hexagonal places
+    /// lie, the rise of square order, the wet region's shift, the wet maximum) and each map's
+    /// extents along its coarse rows, as in validation/paper/criteria.md.
+    #[arg(long)]
+    regions: bool,
     /// Write the table (Markdown) and the per-point numbers (CSV) here.
     #[arg(long, short)]
     out: Option<PathBuf>,

@@ -313,3 +313,106 @@ fn refused_refinements_name_what_is_wrong() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `swirl sensitivity --regions` on a tiny map's coarse round (200 disks, two cycles; not
+/// physics): the table gives the library's verdicts on the points' own results, and a folder
+/// that is not a refined map, or two maps of one kind, are refused by name.
+#[test]
+fn regions_read_a_refined_map_under_every_rule() {
+    use swirl::study::regions::{hexagonal_region, places, Run};
+    let dir = scratch("regions");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("map.toml");
+    std::fs::write(
+        &file,
+        "title = \"Tiny map\"\nseeds = [1]\n[set]\nN = 200\ngamma_b = 0.1\n\
+         [[vary]]\nkey = \"A\"\nvalues = [2, 4, 6]\ncoarse = [2, 6]\n\
+         [[vary]]\nkey = \"P\"\nvalues = [4, 6, 8]\ncoarse = [4, 8]\n\
+         [quick]\ncycles = 2\naverage_fraction = 0.5\n\
+         [refine]\nquantity = \"f_ordered\"\nlevel = 0.25\nresolution = { A = 2, P = 2 }\n\
+         error = { A = 1, P = 1 }\nmax_seeds = 2\n",
+    )
+    .unwrap();
+    let map = dir.join("tiny-map");
+    let out = map.to_str().unwrap();
+    let o = crate::common::swirl(&refine_args(
+        file.to_str().unwrap(),
+        out,
+        &["--shard", "1/1"],
+    ));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = crate::common::swirl(&["merge", out]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = crate::common::swirl(&[
+        "sensitivity",
+        out,
+        "--readings",
+        "coordination",
+        "--regions",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(table.contains("## The regions of the maps"), "{table}");
+    assert!(
+        table.contains("### Extents of the dry map (tiny-map)"),
+        "{table}"
+    );
+    assert!(table.contains("no wet map"), "{table}");
+    // Claim 7's counts and largest f_hex, from the results under the default (coordination)
+    // reading, which is the reading results.csv holds.
+    let text = std::fs::read_to_string(map.join("results.csv")).unwrap();
+    let rows = swirl::study::parse_results(&text, "tiny-map").unwrap();
+    assert_eq!(rows.len(), 4);
+    let runs: Vec<Run> = rows
+        .iter()
+        .map(|r| Run {
+            period: r.period,
+            amplitude: r.amplitude,
+            seed: r.seed,
+            f_hex: r.f_hex,
+            f_sq: r.f_sq,
+        })
+        .collect();
+    let h = hexagonal_region(&places(&runs), 0.25);
+    let top = h.largest.unwrap();
+    let cell = format!(
+        "{}: {}/{}/{}; {:.3} at P = {}, A = {}",
+        h.verdict.words(),
+        h.counts[0],
+        h.counts[1],
+        h.counts[2],
+        top.f_hex,
+        top.period,
+        top.amplitude
+    );
+    assert!(table.contains(&cell), "{cell} in {table}");
+
+    // Two dry maps, and a folder without a [refine] section, are refused.
+    let o = crate::common::swirl(&[
+        "sensitivity",
+        out,
+        out,
+        "--readings",
+        "coordination",
+        "--regions",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("one dry map and one wet map"), "{err}");
+    let toml = std::fs::read_to_string(map.join("sweep.toml")).unwrap();
+    let cut = toml
+        .find("[refine]")
+        .expect("the folder keeps its sweep file");
+    std::fs::write(map.join("sweep.toml"), &toml[..cut]).unwrap();
+    let o = crate::common::swirl(&[
+        "sensitivity",
+        out,
+        "--readings",
+        "coordination",
+        "--regions",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("no [refine] section"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

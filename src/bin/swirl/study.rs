@@ -321,6 +321,63 @@ pub fn plot(args: PlotArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// `--regions`: each folder as a map (its sweep file's `[refine]` and coarse grid, its
+/// points dry or wet alike), and the table of their regions.
+fn regions(
+    dirs: &[PathBuf],
+    points: &[swirl::study::sensitivity::PointFractions],
+    classifiers: &[swirl::study::sensitivity::Classifier],
+) -> Result<String, String> {
+    use swirl::study::regions::{regions_table, Map};
+    let mut maps = Vec::new();
+    for dir in dirs {
+        let origin = dir.join("sweep.toml").display().to_string();
+        if !dir.join("sweep.toml").exists() {
+            return Err(format!(
+                "{origin}: no such file; --regions reads maps made with `swirl sweep FILE \
+                 --refine`, whose folder keeps its sweep file"
+            ));
+        }
+        let file = folder::read_sweep_file(dir)?;
+        let spec = file.refine.clone().ok_or_else(|| {
+            format!(
+                "{origin}: --regions reads maps made with `swirl sweep --refine`, and this sweep \
+                 file has no [refine] section"
+            )
+        })?;
+        let name = dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let own: Vec<_> = points.iter().filter(|p| p.sweep == name).collect();
+        let Some(first) = own.first() else {
+            return Err(format!(
+                "{}: no finished point to read as a map",
+                dir.display()
+            ));
+        };
+        let wet = first.row.wet;
+        if let Some(other) = own.iter().find(|p| p.row.wet != wet) {
+            return Err(format!(
+                "{}: {} is {} but {} is {}; a map is all dry or all wet",
+                dir.display(),
+                first.row.point,
+                if wet { "wet" } else { "dry" },
+                other.row.point,
+                if other.row.wet { "wet" } else { "dry" }
+            ));
+        }
+        maps.push(Map {
+            name,
+            wet,
+            spec,
+            lattice: file.lattice(&origin)?,
+            points: own,
+        });
+    }
+    regions_table(&maps, classifiers)
+}
+
 pub fn sensitivity(args: SensitivityArgs) -> Result<(), String> {
     use swirl::analysis::order::{reading, READINGS};
     use swirl::config::Scheme;
@@ -403,6 +460,10 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<(), String> {
             series,
             quantity,
         )?);
+    }
+    if args.regions {
+        table.push('\n');
+        table.push_str(&regions(&args.dirs, &points, &classifiers)?);
     }
     print!("{table}");
     if let Some(out) = &args.out {
