@@ -9,6 +9,10 @@
 #                      # runs one point per line, so the workers never wait for each other)
 #   SWEEP refine K N   # shard K of N of the refinement's current round (--refine; the round
 #                      # and its point count: swirl sweep SWEEP.toml --refine --estimate)
+#   SWEEP records K N  # shard K of N rerun for the order records of committed points that
+#                      # have none: the committed points are not copied in, and
+#                      # scripts/paper-records.sh --no-run SWEEP then checks each rerun's
+#                      # checksum and copies its record
 #   # a comment        # and blank lines are skipped
 #
 # Every slice runs with --fidelity paper --jobs 1 --checkpoint-every 10 into
@@ -21,7 +25,7 @@
 # copies the finished points into the report.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 1 ] || { sed -n 2,21p "$0"; exit 2; }
+[ $# -ge 1 ] || { sed -n 2,25p "$0"; exit 2; }
 queue_file=$1
 workers=${2:-$(nproc)}
 scratch=${SCRATCH:-target/records}
@@ -57,19 +61,19 @@ next_slice() {
 }
 
 worker() {
-    local line name k n refine
+    local line name k n rest refine seed
     while line=$(next_slice) && [ -n "$line" ]; do
-        read -r name k n refine <<<"$line"
-        if [ "$k" = refine ]; then
-            k=$n n=$refine refine=--refine
-        else
-            refine=
-        fi
+        read -r name k n rest <<<"$line"
+        refine= seed=1
+        case $k in
+            refine) refine=--refine k=$n n=$rest ;;
+            records) seed=0 k=$n n=$rest ;;
+        esac
         if [ ! -f "validation/paper/$name.toml" ] || [ -z "$n" ]; then
-            echo "$(date -u +%FT%TZ) skipped: '$line' (want: SWEEP [refine] K N)" >>"$log"
+            echo "$(date -u +%FT%TZ) skipped: '$line' (want: SWEEP [refine|records] K N)" >>"$log"
             continue
         fi
-        ( flock 8; seed_scratch "$name" ) 8>"$scratch/seed.lock"
+        [ $seed = 1 ] && ( flock 8; seed_scratch "$name" ) 8>"$scratch/seed.lock"
         echo "$(date -u +%FT%TZ) start $name ${refine:+refine }$k/$n" >>"$log"
         nice -n 10 "$swirl" sweep "validation/paper/$name.toml" $refine --fidelity paper \
             --jobs 1 --checkpoint-every 10 --shard "$k/$n" --out "$scratch/$name" >>"$log" 2>&1
