@@ -43,7 +43,13 @@ for f in plan.json sweep.toml refinement.md "$src"/results*.csv; do
     f=$(basename "$f")
     [ -f "$src/$f" ] && cp "$src/$f" "$dst/"
 done
-"$swirl" merge "$dst"
+# An unfinished sweep merges what is finished and says which points are missing.
+if ! why=$("$swirl" merge "$dst" 2>&1); then
+    case $why in
+        *"have no results yet"*) echo "$why" ;;
+        *) echo "$why" >&2; exit 1 ;;
+    esac
+fi
 rm -f "$dst"/results-shard-*.csv
 "$swirl" sensitivity "$@" --readings all --out "$dst/readings"
 echo "$dst: $landed finished points"
