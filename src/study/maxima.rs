@@ -173,7 +173,8 @@ pub fn curves(
         .collect())
 }
 
-fn number(v: f64) -> String {
+/// A number as a table writes it: four decimals at most, trailing zeros dropped.
+pub(crate) fn number(v: f64) -> String {
     let s = format!("{v:.4}");
     s.trim_end_matches('0').trim_end_matches('.').to_owned()
 }

@@ -9,6 +9,7 @@
 //! the place at position i of n in third ⌊3i/n⌋.
 
 use crate::analysis::statistics::{mean, sample_sd};
+use crate::study::maxima::number;
 use crate::study::refine::{crossings, sites, Lattice, RefineSpec, Sample};
 use crate::study::sensitivity::{Classifier, PointFractions};
 use std::collections::BTreeMap;
@@ -172,6 +173,16 @@ pub fn at_level(m: f64, error: Option<f64>, (lo, hi): (f64, f64)) -> bool {
     m + 2.0 * s >= lo && m - 2.0 * s < hi
 }
 
+/// The place with the largest mean f_hex (the first of equal ones).
+pub fn most_hexagonal(places: &[Place]) -> Option<&Place> {
+    places
+        .iter()
+        .fold(None, |best: Option<&Place>, p| match best {
+            Some(b) if b.f_hex >= p.f_hex => Some(b),
+            _ => Some(p),
+        })
+}
+
 /// The paper's "about 0.6", read as [0.45, 0.65) (criteria: levels stated to one decimal).
 pub const LEVEL_0_6: (f64, f64) = (0.45, 0.65);
 
@@ -192,13 +203,7 @@ pub fn hexagonal_region(places: &[Place], level: f64) -> HexagonalRegion {
     let counts = [0, 1, 2].map(|k| t[k].iter().filter(|p| p.is_hexagonal(level)).count());
     let placement =
         counts.iter().sum::<usize>() > 0 && counts[1] > counts[0] && counts[1] > counts[2];
-    let largest = places
-        .iter()
-        .fold(None::<&Place>, |best, p| match best {
-            Some(b) if b.f_hex >= p.f_hex => Some(b),
-            _ => Some(p),
-        })
-        .cloned();
+    let largest = most_hexagonal(places).cloned();
     let height = largest
         .as_ref()
         .is_some_and(|p| at_level(p.f_hex, p.f_hex_error, LEVEL_0_6));
@@ -273,10 +278,7 @@ pub fn shift(dry: Option<(f64, f64)>, wet: Option<(f64, f64)>) -> Verdict {
 /// The wet maximum: the largest place mean of f_hex at the level 1.0 ([0.95, 1]):
 /// reproduced; below 0.85: not reproduced; partly in between.
 pub fn wet_maximum(places: &[Place]) -> (Option<&Place>, Verdict) {
-    let top = places.iter().fold(None::<&Place>, |best, p| match best {
-        Some(b) if b.f_hex >= p.f_hex => Some(b),
-        _ => Some(p),
-    });
+    let top = most_hexagonal(places);
     let verdict = match top {
         None => Verdict::Undecided,
         Some(p) if p.f_hex >= 0.95 => Verdict::Reproduced,
@@ -575,11 +577,6 @@ fn axis_index(lattice: &Lattice, name: &str) -> Option<usize> {
         .keys
         .iter()
         .position(|k| crate::config::symbol(k).map_or(k.as_str(), |s| s.key) == path)
-}
-
-fn number(v: f64) -> String {
-    let s = format!("{v:.4}");
-    s.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
 #[cfg(test)]

@@ -387,32 +387,22 @@ fn regions_read_a_refined_map_under_every_rule() {
     );
     assert!(table.contains(&cell), "{cell} in {table}");
 
-    // Two dry maps, and a folder without a [refine] section, are refused.
-    let o = crate::common::swirl(&[
-        "sensitivity",
-        out,
-        out,
-        "--readings",
-        "coordination",
-        "--regions",
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("one dry map and one wet map"), "{err}");
+    // Two dry maps, and a folder without a [refine] section, are refused by name.
+    let refused = |dirs: &[&str], why: &str| {
+        let mut args = vec!["sensitivity"];
+        args.extend_from_slice(dirs);
+        args.extend_from_slice(&["--readings", "coordination", "--regions"]);
+        let o = crate::common::swirl(&args);
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains(why), "{err}");
+    };
+    refused(&[out, out], "one dry map and one wet map");
     let toml = std::fs::read_to_string(map.join("sweep.toml")).unwrap();
     let cut = toml
         .find("[refine]")
         .expect("the folder keeps its sweep file");
     std::fs::write(map.join("sweep.toml"), &toml[..cut]).unwrap();
-    let o = crate::common::swirl(&[
-        "sensitivity",
-        out,
-        "--readings",
-        "coordination",
-        "--regions",
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("no [refine] section"), "{err}");
+    refused(&[out], "no [refine] section");
     let _ = std::fs::remove_dir_all(&dir);
 }
