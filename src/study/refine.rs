@@ -128,6 +128,17 @@ pub struct Lattice {
     pub coarse: Vec<Vec<f64>>,
 }
 
+impl Lattice {
+    /// The position of an axis among the keys, by symbol or dotted key (`A` finds
+    /// `drive.amplitude`).
+    pub fn axis(&self, name: &str) -> Option<usize> {
+        let path = crate::config::symbol(name).map_or(name, |s| s.key);
+        self.keys
+            .iter()
+            .position(|k| crate::config::symbol(k).map_or(k.as_str(), |s| s.key) == path)
+    }
+}
+
 /// One finished run: where it is, its seed, the refined quantity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sample {

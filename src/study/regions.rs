@@ -320,7 +320,7 @@ pub struct Extent {
 /// (`samples`, coordinates in the lattice's key order). A lattice without the axes `A` and
 /// `P` has no rows.
 pub fn extents(spec: &RefineSpec, lattice: &Lattice, samples: &[Sample]) -> Vec<Extent> {
-    let (Some(ia), Some(ip)) = (axis_index(lattice, "A"), axis_index(lattice, "P")) else {
+    let (Some(ia), Some(ip)) = (lattice.axis("A"), lattice.axis("P")) else {
         return Vec::new();
     };
     let level = spec.level;
@@ -540,14 +540,14 @@ pub fn regions_table(maps: &[Map], classifiers: &[Classifier]) -> Result<String,
             m.spec.level,
             m.lattice
                 .coarse
-                .get(axis_index(&m.lattice, "A").unwrap_or(usize::MAX))
+                .get(m.lattice.axis("A").unwrap_or(usize::MAX))
                 .map_or(String::new(), |a| a
                     .iter()
                     .map(|a| format!("A = {}", number(*a)))
                     .collect::<Vec<_>>()
                     .join(" | ")),
             "---|".repeat(
-                axis_index(&m.lattice, "A").map_or(0, |i| m.lattice.coarse[i].len())
+                m.lattice.axis("A").map_or(0, |i| m.lattice.coarse[i].len())
             )
         );
         for (k, c) in classifiers.iter().enumerate() {
@@ -569,14 +569,6 @@ pub fn regions_table(maps: &[Map], classifiers: &[Classifier]) -> Result<String,
         }
     }
     Ok(md)
-}
-
-fn axis_index(lattice: &Lattice, name: &str) -> Option<usize> {
-    let path = crate::config::symbol(name).map_or(name, |s| s.key);
-    lattice
-        .keys
-        .iter()
-        .position(|k| crate::config::symbol(k).map_or(k.as_str(), |s| s.key) == path)
 }
 
 #[cfg(test)]

@@ -317,14 +317,7 @@ impl Refined {
 
     /// The crossings on the lines of the (x, y) plane, in its coordinates.
     pub fn marks(&self, x: &str, y: &str) -> Vec<Mark> {
-        let axis_of = |key: &str| {
-            let path = crate::config::symbol(key).map_or(key, |s| s.key);
-            self.lattice
-                .keys
-                .iter()
-                .position(|k| crate::config::symbol(k).map_or(k.as_str(), |s| s.key) == path)
-        };
-        let (Some(ix), Some(iy)) = (axis_of(x), axis_of(y)) else {
+        let (Some(ix), Some(iy)) = (self.lattice.axis(x), self.lattice.axis(y)) else {
             return Vec::new();
         };
         self.crossings
