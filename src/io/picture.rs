@@ -184,12 +184,24 @@ pub struct PlanePicture<'a> {
     /// The colour bar from 0 to 1 and its label.
     pub colour: &'a dyn Fn(f64) -> (u8, u8, u8),
     pub colour_label: &'a str,
+    /// Text under the figure, wrapped to its width (the picture grows to hold it); empty for
+    /// none.
+    pub caption: &'a str,
 }
 
-/// The PNG of a [`PlanePicture`], 760 × 500 like the SVG.
+/// Characters per line of a PNG caption: the bitmap font's 8 pixels across 760, less margins.
+pub(crate) const CAPTION_COLUMNS: usize = 92;
+
+/// The PNG of a [`PlanePicture`], 760 × 500 like the SVG, and taller by its caption.
 pub fn plane_png(p: &PlanePicture) -> Result<Vec<u8>, String> {
+    let caption = wrap_words(&spelled(p.caption), CAPTION_COLUMNS);
     let (w, h) = (760u32, 500u32);
-    let mut pixmap = Pixmap::new(w, h).ok_or("cannot allocate the picture")?;
+    let below = if caption.is_empty() {
+        0
+    } else {
+        8 + 12 * caption.len() as u32
+    };
+    let mut pixmap = Pixmap::new(w, h + below).ok_or("cannot allocate the picture")?;
     pixmap.fill(Color::WHITE);
     let (left, right, top, bottom) = (80.0f32, 150.0f32, 62.0f32, 56.0f32);
     let (pw, ph) = (w as f32 - left - right, h as f32 - top - bottom);
@@ -350,6 +362,10 @@ pub fn plane_png(p: &PlanePicture) -> Result<Vec<u8>, String> {
     );
     draw_text(&mut pixmap, 8.0, 40.0, p.y_label, 1, (0, 0, 0));
     draw_text(&mut pixmap, left, h as f32 - 16.0, p.note, 1, (204, 0, 0));
+    for (i, line) in caption.iter().enumerate() {
+        let y = h as f32 + 4.0 + 12.0 * i as f32;
+        draw_text(&mut pixmap, 8.0, y, line, 1, (51, 51, 51));
+    }
     pixmap
         .encode_png()
         .map_err(|e| format!("cannot encode PNG: {e}"))
@@ -424,6 +440,9 @@ pub(crate) fn spelled(text: &str) -> String {
             '§' => out.push('S'),
             'í' => out.push('i'),
             'é' => out.push('e'),
+            '“' | '”' => out.push('"'),
+            '‘' | '’' => out.push('\''),
+            '…' => out.push_str("..."),
             other => out.push(other),
         }
     }
@@ -456,6 +475,27 @@ fn wrap(line: &str, columns: usize) -> Vec<String> {
     }
     out.push(rest.to_string());
     out
+}
+
+/// Prose broken into lines of at most `columns` characters at spaces (a word longer than a
+/// line is left whole); no lines for empty text.
+pub(crate) fn wrap_words(text: &str, columns: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let need = line.chars().count() + usize::from(!line.is_empty()) + word.chars().count();
+        if !line.is_empty() && need > columns {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
 }
 
 #[cfg(test)]
@@ -495,6 +535,30 @@ mod tests {
         // No comma within the line: a space; no space either: the word whole.
         assert_eq!(wrap("aaa bbb ccc", 8), ["aaa bbb", "ccc"]);
         assert_eq!(wrap("abcdefghij", 4), ["abcdefghij"]);
+    }
+
+    #[test]
+    fn prose_wraps_at_spaces_within_its_width_and_keeps_every_word_in_order() {
+        let text = "At large P and small A most particles are disordered; a second disordered \
+                    region lies at small amplitudes and small periods.";
+        for columns in [12, 25, 40, 92] {
+            let lines = wrap_words(text, columns);
+            assert!(
+                lines.iter().all(|l| l.chars().count() <= columns),
+                "{lines:?}"
+            );
+            assert_eq!(
+                lines.join(" "),
+                text.split_whitespace().collect::<Vec<_>>().join(" ")
+            );
+            // Greedy: the next line's first word would not have fitted on the line before.
+            for pair in lines.windows(2) {
+                let next = pair[1].split(' ').next().unwrap();
+                assert!(pair[0].chars().count() + 1 + next.chars().count() > columns);
+            }
+        }
+        assert!(wrap_words("  ", 10).is_empty());
+        assert_eq!(wrap_words("abcdefghij kl", 4), ["abcdefghij", "kl"]);
     }
 
     #[test]

@@ -261,8 +261,13 @@ pub fn plot_folder(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, Strin
         )),
         None => None,
     };
-    let mut files =
-        crate::study::plot::figures_refined(&spec, &rows, &file.title, refined.as_ref())?;
+    let mut files = crate::study::plot::figures_refined(
+        &spec,
+        &rows,
+        &file.title,
+        &file.paper,
+        refined.as_ref(),
+    )?;
     if spec.kind == PlotKind::Snapshots {
         files.push(snapshot_panel(dir, &spec, &rows, &file.title)?);
     }

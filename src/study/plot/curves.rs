@@ -73,6 +73,7 @@ pub fn curves_svg(
     let mut out = String::new();
     let (plot_w, plot_h) = frame(
         &mut out,
+        HEIGHT,
         title,
         &fidelity_line(rows),
         Some(&xs),

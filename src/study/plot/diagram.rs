@@ -2,6 +2,7 @@
 //! refined sweep's crossings.
 
 use super::*;
+use crate::io::picture::wrap_words;
 
 /// A colour for a fraction in [0, 1]: light yellow (0) through green and blue to dark
 /// purple (1), close to viridis read backwards.
@@ -36,6 +37,9 @@ pub struct Diagram<'a> {
     pub title: String,
     /// Where the ordered fraction `f_hex + f_sq` gets a dashed line.
     pub contour: Option<f64>,
+    /// What the paper says of its diagram (the sweep file's `paper`), written under the plane
+    /// so that the figure shows the regions it is read against; empty for none.
+    pub paper: &'a str,
     /// A refinement's crossings, marked with their errors.
     pub refined: Option<&'a Refined>,
 }
@@ -48,7 +52,21 @@ impl Diagram<'_> {
         let ys = Scale::of(self.rows.iter().filter_map(|r| r.get(self.y)));
         (cells, xs, ys)
     }
+
+    /// The caption under the plane: the paper's words, or nothing.
+    fn caption(&self) -> String {
+        if self.paper.trim().is_empty() {
+            String::new()
+        } else {
+            format!("The paper, in brief: {}", self.paper.trim())
+        }
+    }
 }
+
+/// Characters per line of the SVG caption (11-pixel sans-serif across the 760-pixel figure).
+pub(super) const CAPTION_COLUMNS: usize = 112;
+/// Height of one caption line in the SVG, pixels.
+pub(super) const CAPTION_LINE: f64 = 14.0;
 
 /// The state points of a diagram by their (x, y) cell.
 type Cells<'a> = BTreeMap<(i64, i64), Vec<&'a ResultRow>>;
@@ -60,9 +78,16 @@ type Cells<'a> = BTreeMap<(i64, i64), Vec<&'a ResultRow>>;
 pub fn diagram_svg(d: &Diagram) -> String {
     let &Diagram { rows, x, y, .. } = d;
     let (cells, xs, ys) = d.layout();
+    let caption = wrap_words(&d.caption(), CAPTION_COLUMNS);
+    let caption_height = if caption.is_empty() {
+        0.0
+    } else {
+        12.0 + CAPTION_LINE * caption.len() as f64
+    };
     let mut out = String::new();
     let (plot_w, plot_h) = frame(
         &mut out,
+        HEIGHT + caption_height,
         &d.title,
         &fidelity_line(rows),
         Some(&xs),
@@ -177,6 +202,14 @@ pub fn diagram_svg(d: &Diagram) -> String {
         TOP - 8.0,
         escape(key_label(d.quantity))
     );
+    for (i, line) in caption.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            r##"<text x="20" y="{:.1}" font-size="11" fill="#333">{}</text>"##,
+            HEIGHT + 8.0 + CAPTION_LINE * (i + 1) as f64,
+            escape(line)
+        );
+    }
     svg::close(&mut out);
     out
 }
@@ -395,6 +428,7 @@ pub fn diagram_png(d: &Diagram) -> Result<Vec<u8>, String> {
         marks: &marks,
         colour: &rgb,
         colour_label: key_label(d.quantity),
+        caption: &d.caption(),
     })
 }
 

@@ -136,10 +136,13 @@ fn tick_label(t: f64) -> String {
     s.to_owned()
 }
 
-/// The frame of a plot: title, subtitle, axes with ticks and labels. Returns the plot
+/// The frame of a plot: title, subtitle, axes with ticks and labels, in a document `height`
+/// pixels tall (`HEIGHT`, or more where a caption goes under the plot). Returns the plot
 /// area's width and height.
+#[allow(clippy::too_many_arguments)]
 fn frame(
     out: &mut String,
+    height: f64,
     title: &str,
     subtitle: &str,
     x: Option<&Scale>,
@@ -149,7 +152,7 @@ fn frame(
 ) -> (f64, f64) {
     let plot_w = WIDTH - LEFT - RIGHT;
     let plot_h = HEIGHT - TOP - BOTTOM;
-    svg::open(out, WIDTH, HEIGHT, 12);
+    svg::open(out, WIDTH, height, 12);
     let _ = writeln!(
         out,
         r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
@@ -272,14 +275,16 @@ pub fn figures(
     rows: &[ResultRow],
     title: &str,
 ) -> Result<Vec<FigureFile>, String> {
-    figures_refined(spec, rows, title, None)
+    figures_refined(spec, rows, title, "", None)
 }
 
-/// [`figures`], with a refined sweep's crossings on its diagrams.
+/// [`figures`], with the paper's words on the figure under each diagram (`paper`, the sweep
+/// file's own quotation; empty for none) and a refined sweep's crossings on its diagrams.
 pub fn figures_refined(
     spec: &PlotSpec,
     rows: &[ResultRow],
     title: &str,
+    paper: &str,
     refined: Option<&Refined>,
 ) -> Result<Vec<FigureFile>, String> {
     let need = |what: &Option<String>, name: &str| {
@@ -313,6 +318,7 @@ pub fn figures_refined(
                     quantity: q,
                     title: format!("{title}: {q}"),
                     contour: spec.ordered_contour,
+                    paper,
                     refined,
                 };
                 files.push(FigureFile {
@@ -480,6 +486,35 @@ mod tests {
             .filter(|r| !(r.period == 2.0 && r.amplitude == 2.0))
             .collect();
         assert_eq!(contour_segments(&partial, "P", "A", 0.1).len(), 1);
+        // With the paper's words: the same plane, the words under it in both figures, and
+        // each figure taller by its lines.
+        let paper = "At large P and small A most particles are disordered (fraction of square \
+                     and hexagonal order below 0.25); a second disordered region lies at small \
+                     amplitudes and small periods.";
+        let files = figures_refined(&spec, &partial, "linear field", paper, None).unwrap();
+        let svg = String::from_utf8(files[0].contents.clone()).unwrap();
+        let lines = crate::io::picture::wrap_words(
+            &format!("The paper, in brief: {paper}"),
+            diagram::CAPTION_COLUMNS,
+        );
+        assert_eq!(lines.len(), 2);
+        for line in &lines {
+            assert!(svg.contains(&escape(line)), "{line} in the SVG");
+        }
+        let height = HEIGHT + 12.0 + diagram::CAPTION_LINE * 2.0;
+        assert!(
+            svg.contains(&format!("height=\"{height}\"")),
+            "height {height}"
+        );
+        let png = tiny_skia::Pixmap::decode_png(&files[1].contents).unwrap();
+        let png_lines = crate::io::picture::wrap_words(
+            &format!("The paper, in brief: {paper}"),
+            crate::io::picture::CAPTION_COLUMNS,
+        );
+        assert_eq!(png.height(), 500 + 8 + 12 * png_lines.len() as u32);
+        // Some ink under the plane, where the plain figure ends.
+        let inked = (0..png.width()).any(|x| png.pixel(x, 506).is_some_and(|p| p.red() < 128));
+        assert!(inked, "caption drawn in the PNG");
     }
 
     #[test]

@@ -111,6 +111,7 @@ pub fn seeds_svg(rows: &[ResultRow], title: &str) -> String {
     let mut out = String::new();
     let (plot_w, plot_h) = frame(
         &mut out,
+        HEIGHT,
         title,
         &fidelity_line(rows),
         None,

@@ -13,7 +13,16 @@ pub fn timeseries_svg(
 ) -> String {
     let (xs, ys) = timeseries_scales(series);
     let mut out = String::new();
-    let (plot_w, plot_h) = frame(&mut out, title, subtitle, Some(&xs), &ys, "t/P", y_label);
+    let (plot_w, plot_h) = frame(
+        &mut out,
+        HEIGHT,
+        title,
+        subtitle,
+        Some(&xs),
+        &ys,
+        "t/P",
+        y_label,
+    );
     let px = |v: f64| LEFT + xs.fraction(v) * plot_w;
     let py = |v: f64| TOP + (1.0 - ys.fraction(v)) * plot_h;
     if let Some((a, b)) = window {
