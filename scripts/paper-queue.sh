@@ -2,6 +2,8 @@
 # Run a queue of paper-fidelity sweep slices in the background, a few at a time, niced.
 #
 #   scripts/paper-queue.sh QUEUE [WORKERS]     # WORKERS: default the number of cores
+#   scripts/paper-queue.sh --resume [WORKERS]  # after the machine stopped the queue: the
+#                                              # slices it was running, then those left
 #
 # QUEUE holds one slice per line, run in order as workers free up:
 #
@@ -23,19 +25,40 @@
 # finished and are not run again. An interrupted point continues from its checkpoint when
 # the same command runs again. The log is $SCRATCH/queue.log; scripts/paper-land.sh SWEEP
 # copies the finished points into the report.
+#
+# --resume rebuilds the queue from the scratch folder of a queue that was stopped (a reboot,
+# a killed shell): first every slice whose last line in the log is its start (it was running;
+# its point continues from its checkpoint), then the lines still in $SCRATCH/queue.pending.
+# A slice that ended with an error is not retried; the log says which.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 1 ] || { sed -n 2,25p "$0"; exit 2; }
+[ $# -ge 1 ] || { sed -n 2,33p "$0"; exit 2; }
 queue_file=$1
 workers=${2:-$(nproc)}
 scratch=${SCRATCH:-target/records}
+log=$scratch/queue.log
+pending=$scratch/queue.pending
+if [ "$queue_file" = --resume ]; then
+    [ -f "$log" ] && [ -f "$pending" ] || {
+        echo "--resume: no stopped queue in $scratch (want $log and $pending)"
+        exit 2
+    }
+    # The slices whose last line in the log is their start, in the order they started: a
+    # log line reads "TIME start|end SWEEP [refine |records ]K/N[ (exit RC)]".
+    queue_file=$scratch/queue.resumed
+    {
+        sed -nE 's/^[^ ]+ (start|end) (.*[^ ]) ([0-9]+)\/([0-9]+)( \(exit [0-9]+\))?$/\1 \2 \3 \4/p' "$log" |
+            awk '{ key = $0; sub(/^[a-z]+ /, "", key); last[key] = $1; if (!(key in first)) order[++n] = key; first[key] = 1 }
+                 END { for (i = 1; i <= n; i++) if (last[order[i]] == "start") print order[i] }'
+        cat "$pending"
+    } > "$queue_file"
+    echo "resuming $(wc -l < "$queue_file") slices ($queue_file)"
+fi
 [ -f "$queue_file" ] || { echo "$queue_file: no such queue file"; exit 2; }
 mkdir -p "$scratch"
 cargo build --release --quiet || exit 1
 cp target/release/swirl "$scratch/swirl.bin"
 swirl=$scratch/swirl.bin
-log=$scratch/queue.log
-pending=$scratch/queue.pending
 grep -vE '^[[:space:]]*(#|$)' "$queue_file" > "$pending"
 
 # Copy the committed points of SWEEP into its scratch folder, once.
@@ -61,24 +84,24 @@ next_slice() {
 }
 
 worker() {
-    local line name k n rest refine seed
+    local line name k n rest refine seed kind
     while line=$(next_slice) && [ -n "$line" ]; do
         read -r name k n rest <<<"$line"
-        refine= seed=1
+        refine= seed=1 kind=
         case $k in
-            refine) refine=--refine k=$n n=$rest ;;
-            records) seed=0 k=$n n=$rest ;;
+            refine) refine=--refine kind="refine " k=$n n=$rest ;;
+            records) seed=0 kind="records " k=$n n=$rest ;;
         esac
         if [ ! -f "validation/paper/$name.toml" ] || [ -z "$n" ]; then
             echo "$(date -u +%FT%TZ) skipped: '$line' (want: SWEEP [refine|records] K N)" >>"$log"
             continue
         fi
         [ $seed = 1 ] && ( flock 8; seed_scratch "$name" ) 8>"$scratch/seed.lock"
-        echo "$(date -u +%FT%TZ) start $name ${refine:+refine }$k/$n" >>"$log"
+        echo "$(date -u +%FT%TZ) start $name $kind$k/$n" >>"$log"
         nice -n 10 "$swirl" sweep "validation/paper/$name.toml" $refine --fidelity paper \
             --jobs 1 --checkpoint-every 10 --shard "$k/$n" --out "$scratch/$name" >>"$log" 2>&1
         local rc=$?
-        echo "$(date -u +%FT%TZ) end $name ${refine:+refine }$k/$n (exit $rc)" >>"$log"
+        echo "$(date -u +%FT%TZ) end $name $kind$k/$n (exit $rc)" >>"$log"
     done
 }
 
