@@ -6,8 +6,8 @@
 # From $SCRATCH/SWEEP (default target/records/SWEEP, where scripts/paper-queue.sh runs it)
 # into reports/paper/paper/SWEEP: every finished point's folder (one with summary.json)
 # without its frames (frames.txt: the order record keeps what reclassification needs), its
-# pictures, checkpoint or lock; the sweep's plan.json, sweep.toml, refinement plan and shard
-# results. Then `swirl merge` joins the shard results into results.csv and removes them, and
+# pictures, checkpoint or lock; the sweep's plan.json, sweep.toml, refinement plan and
+# contour (refinement.md, refinement-contour.csv) and shard results. Then `swirl merge` joins the shard results into results.csv and removes them, and
 # `swirl sensitivity READINGS-ARGS --readings all` rewrites the sweep's readings/ folder;
 # READINGS-ARGS are the folders read and any options (e.g. `reports/paper/paper/dry-maximum-fine
 # reports/paper/paper/dry-damping-paper --maxima P:gamma_b`), by default the sweep's own folder.
@@ -39,7 +39,7 @@ for point in "$src"/points/*/; do
     done
     landed=$((landed + 1))
 done
-for f in plan.json sweep.toml refinement.md "$src"/results*.csv; do
+for f in plan.json sweep.toml refinement.md refinement-contour.csv "$src"/results*.csv; do
     f=$(basename "$f")
     [ -f "$src/$f" ] && cp "$src/$f" "$dst/"
 done
