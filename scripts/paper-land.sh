@@ -7,14 +7,15 @@
 # into reports/paper/paper/SWEEP: every finished point's folder (one with summary.json)
 # without its frames (frames.txt: the order record keeps what reclassification needs), its
 # pictures, checkpoint or lock; the sweep's plan.json, sweep.toml, refinement plan and
-# contour (refinement.md, refinement-contour.csv) and shard results. Then `swirl merge` joins the shard results into results.csv and removes them, and
+# contour (refinement.md, refinement-contour.csv) and shard results. Then `swirl merge` joins
+# the shard results into results.csv and removes them, and
 # `swirl sensitivity READINGS-ARGS --readings all` rewrites the sweep's readings/ folder;
 # READINGS-ARGS are the folders read and any options (e.g. `reports/paper/paper/dry-maximum-fine
 # reports/paper/paper/dry-damping-paper --maxima P:gamma_b`), by default the sweep's own folder.
 # Unfinished points stay where they are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 1 ] || { sed -n 2,14p "$0"; exit 2; }
+[ $# -ge 1 ] || { sed -n 2,15p "$0"; exit 2; }
 name=$1
 shift
 dst=reports/paper/paper/$name
