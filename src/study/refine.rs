@@ -539,6 +539,9 @@ impl Rounds {
 pub struct Standing<'a> {
     /// Whether the last round planned nothing (converged), or which round is running.
     pub converged: bool,
+    /// Whether every point of the last planned round has finished (the next round is then
+    /// planned when the command runs again).
+    pub round_finished: bool,
     pub crossings: &'a [Crossing],
     /// Places and runs of the plan, and of the full grid of the same resolution with the
     /// sweep's seeds.
@@ -603,6 +606,12 @@ pub fn refinement_md(
             format!(
                 "Converged after {} rounds: the last planned nothing.",
                 rounds.starts.len()
+            )
+        } else if standing.round_finished {
+            format!(
+                "Round {} is finished; the next round is planned from its results when the same \
+                 command runs again.",
+                rounds.starts.len() - 1
             )
         } else {
             format!(

@@ -255,10 +255,21 @@ fn shards_and_a_restart_refine_like_one_uninterrupted_run() {
     // Two shards, each command one round's slice, until both report the refinement done.
     let sharded = dir.join("sharded");
     let out = sharded.to_str().unwrap();
-    for _ in 0..20 {
+    for round in 0..20 {
         for k in ["1/2", "2/2"] {
             let o = crate::common::swirl(&refine_args(file, out, &["--shard", k]));
             assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            // refinement.md says whether the round's points have all finished: the coarse
+            // round (two points, one a shard) not after its first shard, and after its second.
+            if round == 0 {
+                let md = std::fs::read_to_string(sharded.join("refinement.md")).unwrap();
+                let status = if k == "1/2" {
+                    "Round 0 is planned and not yet finished"
+                } else {
+                    "Round 0 is finished; the next round is planned"
+                };
+                assert!(md.contains(status), "{md}");
+            }
         }
         let o = crate::common::swirl(&refine_args(file, out, &["--estimate"]));
         if String::from_utf8_lossy(&o.stdout).contains("converged") {

@@ -339,8 +339,11 @@ fn write_outputs(
         .flatten()
         .map(|s| s.wall_time_seconds / 3600.0)
         .sum();
+    let last_round = rounds.starts.last().copied().unwrap_or(0);
     let standing = Standing {
         converged,
+        round_finished: (last_round..plan.points.len())
+            .all(|i| summaries.get(i).is_some_and(Option::is_some)),
         crossings: &crossings,
         places,
         runs: plan.points.len(),
