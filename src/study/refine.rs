@@ -533,6 +533,13 @@ impl Rounds {
         let r = self.starts.iter().rposition(|&s| s <= index).unwrap_or(0);
         (r, index - self.starts[r])
     }
+
+    /// Whether every point of the last planned round (of a plan of `points` points) has
+    /// finished: `finished[i]` is the result of the plan's point `i`, where there is one.
+    pub fn last_round_finished<T>(&self, finished: &[Option<T>], points: usize) -> bool {
+        let start = self.starts.last().copied().unwrap_or(0);
+        (start..points).all(|i| finished.get(i).is_some_and(Option::is_some))
+    }
 }
 
 /// What the refinement's report says beyond its rounds.

@@ -126,7 +126,7 @@ pub fn sweep_refined(args: &SweepArgs) -> Result<(), String> {
                         failed.join("\n  ")
                     ));
                 }
-                let all = summaries[start..].iter().all(Option::is_some);
+                let all = rounds.last_round_finished(&summaries, plan.points.len());
                 println!(
                     "refinement round {round}: this shard's {} points are finished; {}",
                     chosen.len(),
@@ -339,11 +339,9 @@ fn write_outputs(
         .flatten()
         .map(|s| s.wall_time_seconds / 3600.0)
         .sum();
-    let last_round = rounds.starts.last().copied().unwrap_or(0);
     let standing = Standing {
         converged,
-        round_finished: (last_round..plan.points.len())
-            .all(|i| summaries.get(i).is_some_and(Option::is_some)),
+        round_finished: rounds.last_round_finished(summaries, plan.points.len()),
         crossings: &crossings,
         places,
         runs: plan.points.len(),
