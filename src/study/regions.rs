@@ -302,10 +302,22 @@ impl End {
     fn text(self) -> String {
         match self {
             End::Edge(p) => format!("{} (edge)", number(p)),
-            End::Crossing { at, error: Some(e) } => format!("{at:.0} ± {e:.0}"),
+            End::Crossing { at, error: Some(e) } => with_error(at, e),
             End::Crossing { at, error: None } => format!("{at:.0}"),
         }
     }
+}
+
+/// `at ± e` with the error to one significant figure and the position to the same decimal
+/// place (none for an error of 1 or more, at most two): 135.50 ± 0.13 reads "135.5 ± 0.1",
+/// 135.50 ± 1.07 reads "136 ± 1", so that a small error never prints as "± 0".
+fn with_error(at: f64, e: f64) -> String {
+    let decimals = if e > 0.0 && e < 1.0 {
+        ((-e.log10()).ceil() as usize).min(2)
+    } else {
+        0
+    };
+    format!("{at:.decimals$} ± {e:.decimals$}")
 }
 
 /// The stretches along P of one coarse row (one A) where the place means are at or above
@@ -710,6 +722,15 @@ mod tests {
         assert_eq!(at(0.90), Verdict::Partly);
         assert_eq!(at(0.76), Verdict::NotReproduced);
         assert_eq!(wet_maximum(&[]).1, Verdict::Undecided);
+    }
+
+    #[test]
+    fn a_crossing_prints_its_error_to_one_significant_figure() {
+        assert_eq!(with_error(135.50, 0.13), "135.5 ± 0.1");
+        assert_eq!(with_error(135.50, 1.07), "136 ± 1");
+        assert_eq!(with_error(93.4, 0.042), "93.40 ± 0.04");
+        assert_eq!(with_error(93.4, 0.004), "93.40 ± 0.00");
+        assert_eq!(with_error(93.4, 0.0), "93 ± 0");
     }
 
     #[test]
