@@ -446,6 +446,53 @@ impl Map<'_> {
     }
 }
 
+/// A Markdown grid of a map's places: a row per A (the largest first), a column per P, each
+/// cell `f_hex / f_sq` (the seed means) with the seed count in brackets where there are
+/// several, in bold where the ordered fraction is at or above `level`, empty where the map
+/// has no place.
+pub fn place_grid(places: &[Place], level: f64) -> String {
+    let key = |v: f64| (v * 1e9).round() as i64;
+    let mut periods: Vec<f64> = places.iter().map(|p| p.period).collect();
+    periods.sort_by(f64::total_cmp);
+    periods.dedup_by_key(|v| key(*v));
+    let mut amplitudes: Vec<f64> = places.iter().map(|p| p.amplitude).collect();
+    amplitudes.sort_by(|a, b| b.total_cmp(a));
+    amplitudes.dedup_by_key(|v| key(*v));
+    let by_place: BTreeMap<(i64, i64), &Place> = places
+        .iter()
+        .map(|p| ((key(p.amplitude), key(p.period)), p))
+        .collect();
+    let mut md = format!(
+        "| A \\ P | {} |\n|---|{}\n",
+        periods
+            .iter()
+            .map(|p| number(*p))
+            .collect::<Vec<_>>()
+            .join(" | "),
+        "---|".repeat(periods.len())
+    );
+    for a in &amplitudes {
+        let cells: Vec<String> = periods
+            .iter()
+            .map(|p| match by_place.get(&(key(*a), key(*p))) {
+                None => String::new(),
+                Some(place) => {
+                    let mut cell = format!("{:.2} / {:.2}", place.f_hex, place.f_sq);
+                    if place.ordered >= level {
+                        cell = format!("**{cell}**");
+                    }
+                    if place.seeds > 1 {
+                        let _ = write!(cell, " ({})", place.seeds);
+                    }
+                    cell
+                }
+            })
+            .collect();
+        let _ = writeln!(md, "| {} | {} |", number(*a), cells.join(" | "));
+    }
+    md
+}
+
 /// A Markdown section: under every classifier, the verdicts on the maps' regions (claims 5,
 /// 6, 7, 8 on the dry map, 14 on both, the wet maximum on the wet one) with the numbers they
 /// rest on, and each map's extents along its coarse rows.
@@ -578,6 +625,22 @@ pub fn regions_table(maps: &[Map], classifiers: &[Classifier]) -> Result<String,
                 })
                 .collect();
             let _ = writeln!(md, "| {} | {} |", c.label(), rows.join(" | "));
+        }
+    }
+    for m in maps {
+        for (k, c) in classifiers.iter().enumerate() {
+            let _ = write!(
+                md,
+                "\n### The places of the {} map ({}) under {}\n\n\
+                 f_hex / f_sq, the mean over the place's seeds (their count in brackets where \
+                 there are several); bold where the ordered fraction is at or above {}; empty \
+                 where the map has no place.\n\n{}",
+                if m.wet { "wet" } else { "dry" },
+                m.name,
+                c.label(),
+                m.spec.level,
+                place_grid(&places(&m.runs(k)), m.spec.level)
+            );
         }
     }
     Ok(md)
@@ -722,6 +785,25 @@ mod tests {
         assert_eq!(at(0.90), Verdict::Partly);
         assert_eq!(at(0.76), Verdict::NotReproduced);
         assert_eq!(wet_maximum(&[]).1, Verdict::Undecided);
+    }
+
+    #[test]
+    fn the_place_grid_has_a_row_per_amplitude_and_a_column_per_period() {
+        let pl = places(&[
+            run(80.0, 5.0, 1, 0.30, 0.02),
+            run(80.0, 5.0, 2, 0.20, 0.02),
+            run(100.0, 5.0, 1, 0.05, 0.05),
+            run(100.0, 7.0, 1, 0.10, 0.20),
+        ]);
+        let grid = place_grid(&pl, 0.25);
+        let lines: Vec<&str> = grid.lines().collect();
+        assert_eq!(lines[0], "| A \\ P | 80 | 100 |");
+        assert_eq!(lines[1], "|---|---|---|");
+        // A = 7 first, with no place at P = 80; its (0.10 + 0.20) is ordered.
+        assert_eq!(lines[2], "| 7 |  | **0.10 / 0.20** |");
+        // A = 5, P = 80: the mean of two seeds, 0.25 + 0.02 at or above the level.
+        assert_eq!(lines[3], "| 5 | **0.25 / 0.02** (2) | 0.05 / 0.05 |");
+        assert_eq!(lines.len(), 4);
     }
 
     #[test]

@@ -369,6 +369,19 @@ fn regions_read_a_refined_map_under_every_rule() {
         "{table}"
     );
     assert!(table.contains("no wet map"), "{table}");
+    // The grid of places, one row per coarse A (two here: the coarse round alone).
+    let grid = table
+        .split("### The places of the dry map (tiny-map) under coordination")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no grid of places in {table}"));
+    assert!(grid.contains("| A \\ P | 4 | 8 |"), "{grid}");
+    assert_eq!(
+        grid.lines()
+            .filter(|l| l.starts_with("| 6 |") || l.starts_with("| 2 |"))
+            .count(),
+        2,
+        "{grid}"
+    );
     // Claim 7's counts and largest f_hex, from the results under the default (coordination)
     // reading, which is the reading results.csv holds.
     let text = std::fs::read_to_string(map.join("results.csv")).unwrap();
