@@ -310,7 +310,7 @@ impl End {
 
 /// `at ± e` with the error to one significant figure and the position to the same decimal
 /// place (none for an error of 1 or more, at most two): 135.50 ± 0.13 reads "135.5 ± 0.1",
-/// 135.50 ± 1.07 reads "136 ± 1", so that a small error never prints as "± 0".
+/// 135.50 ± 1.07 reads "136 ± 1", so that an error of 0.005 or more never prints as zero.
 fn with_error(at: f64, e: f64) -> String {
     let decimals = if e > 0.0 && e < 1.0 {
         ((-e.log10()).ceil() as usize).min(2)
