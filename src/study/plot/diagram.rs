@@ -45,12 +45,30 @@ pub struct Diagram<'a> {
 }
 
 impl Diagram<'_> {
-    /// The state points' cells (seeds pooled) and the plane's two scales.
-    fn layout(&self) -> (Cells<'_>, Scale, Scale) {
+    /// The state points' cells (seeds pooled), the plane's two scales and the disks' radius
+    /// (the plane is `WIDTH - LEFT - RIGHT` × `HEIGHT - TOP - BOTTOM` pixels in both figures).
+    /// A refined map's plane spans its whole coarse grid, so that a map whose first points
+    /// are in is drawn on the plane of the finished one.
+    pub(super) fn layout(&self) -> (Cells<'_>, Scale, Scale, f64) {
         let cells = diagram_cells(self.rows, self.x, self.y);
-        let xs = Scale::of(self.rows.iter().filter_map(|r| r.get(self.x)));
-        let ys = Scale::of(self.rows.iter().filter_map(|r| r.get(self.y)));
-        (cells, xs, ys)
+        let grid = |axis: &str| -> &[f64] {
+            self.refined
+                .and_then(|r| r.lattice.axis(axis).map(|i| r.lattice.coarse[i].as_slice()))
+                .unwrap_or(&[])
+        };
+        let (gx, gy) = (grid(self.x), grid(self.y));
+        let scale = |axis: &str, g: &[f64]| {
+            Scale::of(
+                self.rows
+                    .iter()
+                    .filter_map(|r| r.get(axis))
+                    .chain(g.iter().copied()),
+            )
+        };
+        let (xs, ys) = (scale(self.x, gx), scale(self.y, gy));
+        let (plot_w, plot_h) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
+        let radius = disk_radius(&cells, gx.len(), gy.len(), plot_w, plot_h);
+        (cells, xs, ys, radius)
     }
 
     /// The caption under the plane: the paper's words, or nothing.
@@ -77,7 +95,7 @@ type Cells<'a> = BTreeMap<(i64, i64), Vec<&'a ResultRow>>;
 /// crosses that value ([`contour_segments`]).
 pub fn diagram_svg(d: &Diagram) -> String {
     let &Diagram { rows, x, y, .. } = d;
-    let (cells, xs, ys) = d.layout();
+    let (cells, xs, ys, radius) = d.layout();
     let caption = wrap_words(&d.caption(), CAPTION_COLUMNS);
     let caption_height = if caption.is_empty() {
         0.0
@@ -95,7 +113,6 @@ pub fn diagram_svg(d: &Diagram) -> String {
         key_label(x),
         key_label(y),
     );
-    let radius = disk_radius(&cells, plot_w, plot_h);
     for cell_rows in cells.values() {
         let (v, _) = cell(cell_rows, d.quantity);
         let cx = LEFT + xs.fraction(cell_rows[0].get(x).unwrap_or(0.0)) * plot_w;
@@ -374,9 +391,7 @@ impl Refined {
 /// crossings, drawn by `io::picture::plane_png` (760 × 500, the bitmap font).
 pub fn diagram_png(d: &Diagram) -> Result<Vec<u8>, String> {
     let &Diagram { rows, x, y, .. } = d;
-    let (cells, xs, ys) = d.layout();
-    let (plot_w, plot_h) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
-    let radius = disk_radius(&cells, plot_w, plot_h);
+    let (cells, xs, ys, radius) = d.layout();
     let rgb = |v: f64| chart::rgb(&colour_of(v));
     let points: Vec<crate::io::picture::PlanePoint> = cells
         .values()
@@ -446,15 +461,17 @@ fn diagram_cells<'a>(rows: &'a [ResultRow], x: &str, y: &str) -> Cells<'a> {
 }
 
 /// The radius of the cells' disks in a plane of `plot_w` × `plot_h` pixels: 0.42 of the
-/// spacing of the distinct x and y values, between 4 and 22 pixels.
-fn disk_radius(cells: &Cells, plot_w: f64, plot_h: f64) -> f64 {
-    let distinct = |f: &dyn Fn(&(i64, i64)) -> i64| {
+/// spacing of the distinct x and y values (at least `grid_x` and `grid_y` of them, a refined
+/// map's coarse grid), between 4 and 22 pixels.
+fn disk_radius(cells: &Cells, grid_x: usize, grid_y: usize, plot_w: f64, plot_h: f64) -> f64 {
+    let distinct = |f: &dyn Fn(&(i64, i64)) -> i64, grid: usize| {
         let mut v: Vec<i64> = cells.keys().map(f).collect();
         v.sort_unstable();
         v.dedup();
-        v.len().max(1) as f64
+        v.len().max(grid).max(1) as f64
     };
-    (0.42 * (plot_w / distinct(&|k| k.0)).min(plot_h / distinct(&|k| k.1))).clamp(4.0, 22.0)
+    (0.42 * (plot_w / distinct(&|k| k.0, grid_x)).min(plot_h / distinct(&|k| k.1, grid_y)))
+        .clamp(4.0, 22.0)
 }
 
 /// The rows the dashed line is drawn through: a refined map's coarse grid (marching squares

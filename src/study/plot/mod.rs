@@ -403,11 +403,9 @@ mod tests {
         assert_eq!(distinguishing_labels(&["P=80"]), ["P=80"]);
     }
 
-    #[test]
-    fn the_ordered_contour_of_a_linear_field_is_the_straight_line_where_it_crosses() {
-        // f_hex + f_sq = (P + A)/8 on a 3 × 3 grid: every segment of the level line lies on
-        // P + A = 8 × level (linear interpolation is exact for a linear field).
-        let row = |p: f64, a: f64| ResultRow {
+    /// A quick dry run at (P, A) with f_hex = f_sq = (P + A)/16.
+    fn field_row(p: f64, a: f64) -> ResultRow {
+        ResultRow {
             index: 0,
             point: format!("P={p}_A={a}"),
             period: p,
@@ -427,7 +425,14 @@ mod tests {
             steps: 1,
             wall_seconds: 0.0,
             checksum: String::new(),
-        };
+        }
+    }
+
+    #[test]
+    fn the_ordered_contour_of_a_linear_field_is_the_straight_line_where_it_crosses() {
+        // f_hex + f_sq = (P + A)/8 on a 3 × 3 grid: every segment of the level line lies on
+        // P + A = 8 × level (linear interpolation is exact for a linear field).
+        let row = field_row;
         let mut rows = Vec::new();
         for p in [0.0, 1.0, 2.0] {
             for a in [0.0, 1.0, 2.0] {
@@ -515,6 +520,55 @@ mod tests {
         // Some ink under the plane, where the plain figure ends.
         let inked = (0..png.width()).any(|x| png.pixel(x, 506).is_some_and(|p| p.red() < 128));
         assert!(inked, "caption drawn in the PNG");
+    }
+
+    #[test]
+    fn a_refined_maps_first_points_are_drawn_on_the_plane_of_its_whole_coarse_grid() {
+        use crate::study::refine::{Lattice, RefineSpec};
+        let refined = Refined {
+            spec: RefineSpec {
+                quantity: "f_ordered".into(),
+                level: 0.25,
+                resolution: [("A".to_owned(), 1.0), ("P".to_owned(), 1.0)].into(),
+                error: [("A".to_owned(), 0.5), ("P".to_owned(), 0.5)].into(),
+                max_seeds: 3,
+            },
+            lattice: Lattice {
+                keys: vec!["A".into(), "P".into()],
+                coarse: vec![vec![0.0, 2.0, 4.0], vec![0.0, 2.0, 4.0]],
+            },
+            crossings: Vec::new(),
+        };
+        // Two finished points of the nine, both at A = 0.
+        let rows = [field_row(0.0, 0.0), field_row(2.0, 0.0)];
+        let d = Diagram {
+            rows: &rows,
+            x: "P",
+            y: "A",
+            quantity: "f_hex",
+            title: "partial map".into(),
+            contour: Some(0.25),
+            paper: "",
+            refined: Some(&refined),
+        };
+        let (cells, xs, ys, radius) = d.layout();
+        assert_eq!(cells.len(), 2);
+        // Both scales span the coarse grid 0 … 4, not the points' 0 … 2 and 0 … 0.
+        let grid = Scale::of([0.0, 4.0].into_iter());
+        for s in [&xs, &ys] {
+            assert_eq!((s.lo, s.hi), (grid.lo, grid.hi));
+        }
+        // The disks are sized for three values an axis, as the finished map's will be.
+        let (plot_w, plot_h) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
+        assert_eq!(
+            radius,
+            (0.42 * (plot_w / 3.0).min(plot_h / 3.0)).clamp(4.0, 22.0)
+        );
+        // Without the refinement, the plane is the points' own.
+        let plain = Diagram { refined: None, ..d };
+        let (_, xs, ys, _) = plain.layout();
+        assert_eq!(xs.hi, Scale::of([0.0, 2.0].into_iter()).hi);
+        assert_eq!(ys.hi, Scale::of([0.0, 0.0].into_iter()).hi);
     }
 
     #[test]
