@@ -184,6 +184,20 @@ impl Crossing {
     pub fn width(&self) -> f64 {
         self.upper.coords[self.axis] - self.lower.coords[self.axis]
     }
+
+    /// The ends whose mean lies within two of its standard errors of `level`: there the seed
+    /// scatter allows the end to lie on the other side, so the line may cross in the next
+    /// step along it, which the linearised error of `position` does not show. A diagnostic
+    /// for the reader; the plan does not use it.
+    pub fn ends_near(&self, level: f64) -> Vec<&Site> {
+        [&self.lower, &self.upper]
+            .into_iter()
+            .filter(|s| {
+                s.standard_error
+                    .is_some_and(|se| (s.mean - level).abs() <= 2.0 * se)
+            })
+            .collect()
+    }
 }
 
 /// A number as a point's name and `--set` write it (shortest exact form).
@@ -665,6 +679,32 @@ pub fn refinement_md(
             );
         }
         out.push('\n');
+        let near: Vec<String> = standing
+            .crossings
+            .iter()
+            .flat_map(|c| {
+                c.ends_near(spec.level).into_iter().map(|s| {
+                    let key = &lattice.keys[c.axis];
+                    format!(
+                        "{}{key} = {}: {:.3} ± {:.3}",
+                        line_label(lattice, c.axis, &s.coords),
+                        number_text(s.coords[c.axis]),
+                        s.mean,
+                        s.standard_error.unwrap_or(0.0)
+                    )
+                })
+            })
+            .collect();
+        if !near.is_empty() {
+            let _ = writeln!(
+                out,
+                "Ends within two standard errors of {}, where the seeds allow the line to cross \
+                 in the next step instead (the crossing's linearised error does not show this; \
+                 the plan does not use it): {}.\n",
+                spec.level,
+                near.join("; ")
+            );
+        }
     }
     for (r, &start) in rounds.starts.iter().enumerate() {
         let end = rounds
@@ -729,6 +769,35 @@ mod tests {
         // σ = h |L − q_b| se_a / (q_b − q_a)² = 10 · 0.25 · 0.02 / 0.16.
         let expected = 10.0 * 0.25 * 0.02 / 0.16;
         assert!((c.error.unwrap() - expected).abs() < 1e-12, "{c:?}");
+    }
+
+    #[test]
+    fn an_end_within_two_standard_errors_of_the_level_is_named() {
+        let lattice = Lattice {
+            keys: vec!["P".into()],
+            coarse: vec![vec![0.0, 10.0]],
+        };
+        let run = |p: f64, seed: u64, v: f64| Sample {
+            coords: vec![p],
+            seed,
+            value: v,
+        };
+        // P = 10 reads 0.232 and 0.270: mean 0.251, se 0.019, within 2 se of the level;
+        // P = 0 (0.08, 0.12: mean 0.10, se 0.02) is 7.5 se away.
+        let samples = vec![
+            run(0.0, 1, 0.08),
+            run(0.0, 2, 0.12),
+            run(10.0, 1, 0.232),
+            run(10.0, 2, 0.27),
+        ];
+        let c = &crossings(&spec(0.25), &lattice, &samples)[0];
+        let near = c.ends_near(0.25);
+        assert_eq!(near.len(), 1);
+        assert_eq!(near[0].coords, [10.0]);
+        // A one-seed end has no error and is never named.
+        let samples = vec![run(0.0, 1, 0.1), run(10.0, 1, 0.2501)];
+        let c = &crossings(&spec(0.25), &lattice, &samples)[0];
+        assert!(c.ends_near(0.25).is_empty());
     }
 
     #[test]
