@@ -4,6 +4,8 @@
 #   scripts/paper-queue.sh QUEUE [WORKERS]     # WORKERS: default the number of cores
 #   scripts/paper-queue.sh --resume [WORKERS]  # after the machine stopped the queue: the
 #                                              # slices it was running, then those left
+#   ... --until TIME                           # with either: start a slice only if it ends
+#                                              # before TIME by the cost model
 #
 # QUEUE holds one slice per line, run in order as workers free up:
 #
@@ -30,9 +32,29 @@
 # a killed shell): first every slice whose last line in the log is its start (it was running;
 # its point continues from its checkpoint), then the lines still in $SCRATCH/queue.pending.
 # A slice that ended with an error is not retried; the log says which.
+#
+# --until TIME (what `date -d` reads: "15:30", "2026-12-24 15:30") suits a machine or an
+# allocation that ends at a known time: a worker takes the first pending slice whose cost by
+# the cost model (`swirl sweep ... --estimate`: its core-hours still to run, one core each)
+# ends before TIME, and stops when none does, so no point is left half run when the machine
+# goes. The slices that did not fit stay in $SCRATCH/queue.pending for a later --resume.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 1 ] || { sed -n 2,33p "$0"; exit 2; }
+deadline=
+positional=()
+while [ $# -gt 0 ]; do
+    case $1 in
+        --until)
+            [ $# -ge 2 ] && deadline=$(date -d "$2" +%s 2>/dev/null) || {
+                echo "--until: want a time that date -d reads (\"15:30\", \"2026-12-24 15:30\"), got '${2:-}'"
+                exit 2
+            }
+            shift 2 ;;
+        *) positional+=("$1"); shift ;;
+    esac
+done
+set -- "${positional[@]+"${positional[@]}"}"
+[ $# -ge 1 ] || { sed -n 2,42p "$0"; exit 2; }
 queue_file=$1
 workers=${2:-$(nproc)}
 scratch=${SCRATCH:-target/records}
@@ -74,25 +96,56 @@ seed_scratch() {
     done
 }
 
-# Take the first pending line, under a lock; empty when none is left.
+# The sweep options of a queue line: sets name, k, n, refine, seed and kind; false when the
+# line is not "SWEEP [refine|records] K N" of a sweep file that exists.
+parse_slice() {
+    local rest
+    read -r name k n rest <<<"$1"
+    refine= seed=1 kind=
+    case $k in
+        refine) refine=--refine kind="refine " k=$n n=$rest ;;
+        records) seed=0 kind="records " k=$n n=$rest ;;
+    esac
+    [ -f "validation/paper/$name.toml" ] && [ -n "$n" ]
+}
+
+# Whether a queue line ends before the deadline (always, without one) by the cost model.
+fits_deadline() {
+    [ -n "$deadline" ] || return 0
+    local name k n refine seed kind hours
+    parse_slice "$1" || return 0
+    # The committed points count as finished in the estimate, as they will in the run.
+    [ $seed = 1 ] && ( flock 8; seed_scratch "$name" ) 8>"$scratch/seed.lock"
+    hours=$("$swirl" sweep "validation/paper/$name.toml" $refine --fidelity paper \
+        --shard "$k/$n" --out "$scratch/$name" --estimate 2>/dev/null |
+        sed -nE 's/.*about ([0-9.]+) core-hours still to run.*/\1/p' | tail -n 1)
+    [ -n "$hours" ] || return 0
+    awk -v h="$hours" -v now="$(date +%s)" -v end="$deadline" 'BEGIN { exit !(now + h * 3600 <= end) }'
+}
+
+# Take the first pending line (with --until, the first that ends before it), under a lock;
+# empty when none is left.
 next_slice() {
     (
         flock 9
-        head -n 1 "$pending"
-        sed -i 1d "$pending"
+        local i=0 line
+        while IFS= read -r line; do
+            i=$((i + 1))
+            if fits_deadline "$line"; then
+                printf '%s\n' "$line"
+                sed -i "${i}d" "$pending"
+                exit 0
+            fi
+        done < "$pending"
+        [ -s "$pending" ] && echo "$(date -u +%FT%TZ) a worker stops: no pending slice ends before $(date -u -d "@$deadline" +%FT%TZ) by the cost model" >>"$log"
+        exit 0
     ) 9>"$pending.lock"
 }
 
 worker() {
-    local line name k n rest refine seed kind
+    local line name k n refine seed kind
     while line=$(next_slice) && [ -n "$line" ]; do
-        read -r name k n rest <<<"$line"
-        refine= seed=1 kind=
-        case $k in
-            refine) refine=--refine kind="refine " k=$n n=$rest ;;
-            records) seed=0 kind="records " k=$n n=$rest ;;
-        esac
-        if [ ! -f "validation/paper/$name.toml" ] || [ -z "$n" ]; then
+        if ! parse_slice "$line"; then
             echo "$(date -u +%FT%TZ) skipped: '$line' (want: SWEEP [refine|records] K N)" >>"$log"
             continue
         fi
