@@ -531,6 +531,82 @@ pub fn full_grid_places(spec: &RefineSpec, lattice: &Lattice) -> Vec<Vec<f64>> {
     places
 }
 
+/// How far a refinement has come, replayed from its finished runs alone: the rounds the
+/// sweep plans from them (the coarse grid, then `next_round` of the runs planned so far while
+/// each round is complete), and how much of the last planned round has finished.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Progress {
+    /// Rounds planned so far; 1 is the coarse grid alone.
+    pub rounds: usize,
+    /// Runs of the last planned round, and how many of them have finished.
+    pub round_runs: usize,
+    pub round_finished: usize,
+    /// Whether the last planned round has finished and plans nothing more.
+    pub converged: bool,
+}
+
+impl Progress {
+    /// `None` once converged; otherwise what is still running, e.g. "its refinement's round
+    /// 0 (the coarse grid) has 5 of its 49 runs".
+    pub fn unfinished(&self) -> Option<String> {
+        (!self.converged).then(|| {
+            let round = self.rounds - 1;
+            format!(
+                "its refinement's round {round}{} has {} of its {} runs",
+                if round == 0 { " (the coarse grid)" } else { "" },
+                self.round_finished,
+                self.round_runs
+            )
+        })
+    }
+}
+
+/// The progress of a refinement whose coarse round is the runs `coarse` (place and seed, as
+/// the sweep file's coarse plan has them), with the sweep's `seeds` for every new place, and
+/// whose finished runs are `samples`: the rounds `swirl sweep --refine` plans, whatever order
+/// the runs come in. Runs that no round plans are left out.
+pub fn progress(
+    spec: &RefineSpec,
+    lattice: &Lattice,
+    seeds: &[u64],
+    coarse: Vec<(Vec<f64>, u64)>,
+    samples: &[Sample],
+) -> Progress {
+    let mut planned = coarse;
+    let finished = |(coords, seed): &(Vec<f64>, u64)| {
+        samples
+            .iter()
+            .find(|s| s.seed == *seed && s.coords == *coords)
+    };
+    let mut start = 0;
+    let mut rounds = 1;
+    loop {
+        let round = &planned[start..];
+        let done = round.iter().filter(|r| finished(r).is_some()).count();
+        if done < round.len() {
+            return Progress {
+                rounds,
+                round_runs: round.len(),
+                round_finished: done,
+                converged: false,
+            };
+        }
+        let known: Vec<Sample> = planned.iter().filter_map(finished).cloned().collect();
+        let additions = next_round(spec, lattice, seeds, &known);
+        if additions.is_empty() {
+            return Progress {
+                rounds,
+                round_runs: round.len(),
+                round_finished: done,
+                converged: true,
+            };
+        }
+        start = planned.len();
+        planned.extend(additions.into_iter().map(|a| (a.coords, a.seed)));
+        rounds += 1;
+    }
+}
+
 /// The rounds of a refinement as planned so far: where each begins in the plan, and why
 /// each point was added.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -743,6 +819,70 @@ mod tests {
             error: [("A".to_string(), 0.5), ("P".to_string(), 5.0)].into(),
             max_seeds: 3,
         }
+    }
+
+    /// A refinement's progress is the replay of its rounds: nothing run, part of the coarse
+    /// grid, the coarse grid complete (the next round planned, none of it run), and the
+    /// whole refinement run to its end on a field with a known crossing, in either order of
+    /// the runs and with a run no round plans.
+    #[test]
+    fn progress_replays_the_rounds_from_the_finished_runs() {
+        let lattice = Lattice {
+            keys: vec!["A".into(), "P".into()],
+            coarse: vec![vec![1.0, 3.0], vec![10.0, 30.0, 50.0]],
+        };
+        // Ordered below A = 2 at every P: each line along A crosses 0.25 between A = 1 and 3.
+        let value = |c: &[f64], seed: u64| if c[0] < 2.0 { 0.5 } else { 0.0 } + 0.01 * seed as f64;
+        let seeds = [1];
+        let coarse: Vec<(Vec<f64>, u64)> = [1.0, 3.0]
+            .iter()
+            .flat_map(|&a| [10.0, 30.0, 50.0].map(|p| (vec![a, p], 1)))
+            .collect();
+        let run = |(coords, seed): &(Vec<f64>, u64)| Sample {
+            value: value(coords, *seed),
+            coords: coords.clone(),
+            seed: *seed,
+        };
+        let of =
+            |samples: &[Sample]| progress(&spec(0.25), &lattice, &seeds, coarse.clone(), samples);
+        let none = of(&[]);
+        assert_eq!(
+            (none.rounds, none.round_runs, none.round_finished),
+            (1, 6, 0)
+        );
+        assert!(!none.converged);
+        let part: Vec<Sample> = coarse[..4].iter().map(run).collect();
+        assert_eq!(of(&part).round_finished, 4);
+        assert_eq!(
+            of(&part).unfinished().as_deref(),
+            Some("its refinement's round 0 (the coarse grid) has 4 of its 6 runs")
+        );
+        // The whole coarse grid: round 1 is planned from it and none of it has run.
+        let mut samples: Vec<Sample> = coarse.iter().map(run).collect();
+        let round1 = next_round(&spec(0.25), &lattice, &seeds, &samples);
+        assert!(!round1.is_empty());
+        let p = of(&samples);
+        assert_eq!(
+            (p.rounds, p.round_runs, p.round_finished),
+            (2, round1.len(), 0)
+        );
+        // Run every round to the end, as the sweep does.
+        let mut rounds = 1;
+        loop {
+            let additions = next_round(&spec(0.25), &lattice, &seeds, &samples);
+            if additions.is_empty() {
+                break;
+            }
+            rounds += 1;
+            samples.extend(additions.iter().map(|a| run(&(a.coords.clone(), a.seed))));
+        }
+        // A run no round plans (another seed at a coarse place) changes nothing.
+        samples.push(run(&(vec![3.0, 50.0], 9)));
+        let end = of(&samples);
+        assert!(end.converged && end.unfinished().is_none(), "{end:?}");
+        assert_eq!(end.rounds, rounds);
+        samples.reverse();
+        assert_eq!(of(&samples), end);
     }
 
     #[test]

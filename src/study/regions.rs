@@ -10,7 +10,7 @@
 
 use crate::analysis::statistics::{mean, sample_sd};
 use crate::study::maxima::number;
-use crate::study::refine::{crossings, sites, Lattice, RefineSpec, Sample};
+use crate::study::refine::{crossings, sites, Lattice, Progress, RefineSpec, Sample};
 use crate::study::sensitivity::{Classifier, PointFractions};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -394,10 +394,31 @@ pub struct Map<'a> {
     pub wet: bool,
     pub spec: RefineSpec,
     pub lattice: Lattice,
+    /// How far its refinement has come: a map is judged once it has converged.
+    pub progress: Progress,
     pub points: Vec<&'a PointFractions>,
 }
 
 impl Map<'_> {
+    fn kind(&self) -> &'static str {
+        if self.wet {
+            "wet"
+        } else {
+            "dry"
+        }
+    }
+
+    /// `None` once the refinement has converged; otherwise why the map is not yet judged.
+    fn pending(&self) -> Option<String> {
+        self.progress.unfinished().map(|why| {
+            format!(
+                "the {} map ({}) is unfinished: {why}",
+                self.kind(),
+                self.name
+            )
+        })
+    }
+
     /// The runs under classifier `k`.
     fn runs(&self, k: usize) -> Vec<Run> {
         self.points
@@ -507,13 +528,25 @@ pub fn regions_table(maps: &[Map], classifiers: &[Classifier]) -> Result<String,
          The rules of validation/paper/criteria.md (\"The two (P, A) maps at paper fidelity\"). \
          A place is a (P, A) with the mean over its seeds; the thirds cut the places sorted by \
          the wall's speed 2πA/P into low, middle and high driving.\n\n\
-         | rule | 5: A ≤ 3, P ≥ 100 disordered | 6: A ≤ 3, P ≤ 40 disordered | 7: hexagonal places (low/middle/high); largest f_hex | 8: f_hex, f_sq of the middle → high third; square places high | 14: centroids dry → wet (P, A) | wet maximum f_hex |\n\
+         A map is judged once its refinement has converged.\n\n",
+    );
+    for why in maps.iter().filter_map(Map::pending) {
+        let _ = writeln!(
+            md,
+            "**Pending**: {why}. Its verdicts and extents wait until its refinement has \
+             converged; its places so far are below.\n"
+        );
+    }
+    md.push_str(
+        "| rule | 5: A ≤ 3, P ≥ 100 disordered | 6: A ≤ 3, P ≤ 40 disordered | 7: hexagonal places (low/middle/high); largest f_hex | 8: f_hex, f_sq of the middle → high third; square places high | 14: centroids dry → wet (P, A) | wet maximum f_hex |\n\
          |---|---|---|---|---|---|---|\n",
     );
+    let pending = |m: Option<&Map>| m.is_some_and(|m| m.pending().is_some());
     for (k, c) in classifiers.iter().enumerate() {
         let mut cells: Vec<String> = Vec::new();
         let dry_places = dry.map(|m| places(&m.runs(k)));
         match (&dry_places, dry) {
+            _ if pending(dry) => cells.extend(std::iter::repeat_n("pending".to_owned(), 4)),
             (Some(pl), Some(m)) => {
                 let level = m.spec.level;
                 for chosen in [
@@ -565,13 +598,13 @@ pub fn regions_table(maps: &[Map], classifiers: &[Classifier]) -> Result<String,
         let show = |c: Option<(f64, f64)>| {
             c.map_or("none".to_owned(), |(p, a)| format!("({p:.0}, {a:.1})"))
         };
-        cells.push(format!(
-            "{}: {} → {}",
-            shift(cd, cw).words(),
-            show(cd),
-            show(cw)
-        ));
+        cells.push(if pending(dry) || pending(wet) {
+            "pending".to_owned()
+        } else {
+            format!("{}: {} → {}", shift(cd, cw).words(), show(cd), show(cw))
+        });
         match wet {
+            _ if pending(wet) => cells.push("pending".to_owned()),
             Some(m) => {
                 let pl = places(&m.runs(k));
                 let (top, v) = wet_maximum(&pl);
@@ -590,11 +623,22 @@ pub fn regions_table(maps: &[Map], classifiers: &[Classifier]) -> Result<String,
         let _ = writeln!(md, "| {} | {} |", c.label(), cells.join(" | "));
     }
     for m in maps {
+        if let Some(why) = m.pending() {
+            let _ = write!(
+                md,
+                "\n### Extents of the {} map ({}): the P where the ordered fraction is at or above {}\n\n\
+                 Pending: {why}.\n",
+                m.kind(),
+                m.name,
+                m.spec.level
+            );
+            continue;
+        }
         let _ = write!(
             md,
             "\n### Extents of the {} map ({}): the P where the ordered fraction is at or above {}\n\n\
              | rule | {} |\n|---|{}\n",
-            if m.wet { "wet" } else { "dry" },
+            m.kind(),
             m.name,
             m.spec.level,
             m.lattice
@@ -631,12 +675,13 @@ pub fn regions_table(maps: &[Map], classifiers: &[Classifier]) -> Result<String,
         for (k, c) in classifiers.iter().enumerate() {
             let _ = write!(
                 md,
-                "\n### The places of the {} map ({}) under {}\n\n\
+                "\n### The places of the {} map ({}){} under {}\n\n\
                  f_hex / f_sq, the mean over the place's seeds (their count in brackets where \
                  there are several); bold where the ordered fraction is at or above {}; empty \
                  where the map has no place.\n\n{}",
-                if m.wet { "wet" } else { "dry" },
+                m.kind(),
                 m.name,
+                if m.pending().is_some() { " so far" } else { "" },
                 c.label(),
                 m.spec.level,
                 place_grid(&places(&m.runs(k)), m.spec.level)

@@ -325,9 +325,10 @@ fn refused_refinements_name_what_is_wrong() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `swirl sensitivity --regions` on a tiny map's coarse round (200 disks, two cycles; not
-/// physics): the table gives the library's verdicts on the points' own results, and a folder
-/// that is not a refined map, or two maps of one kind, are refused by name.
+/// `swirl sensitivity --regions` on a tiny map (200 disks, two cycles; not physics): while
+/// its coarse round is half run, the table judges nothing and says how far it has come; once
+/// its refinement has converged, it gives the library's verdicts on the points' own results;
+/// a folder that is not a refined map, or two maps of one kind, are refused by name.
 #[test]
 fn regions_read_a_refined_map_under_every_rule() {
     use swirl::study::regions::{hexagonal_region, places, Run};
@@ -346,47 +347,86 @@ fn regions_read_a_refined_map_under_every_rule() {
     .unwrap();
     let map = dir.join("tiny-map");
     let out = map.to_str().unwrap();
+    let regions = || {
+        let o = crate::common::swirl(&[
+            "sensitivity",
+            out,
+            "--readings",
+            "coordination",
+            "--regions",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    // Half the coarse round (shard 1 of 2: two of its four runs), merged as far as it goes.
     let o = crate::common::swirl(&refine_args(
         file.to_str().unwrap(),
         out,
-        &["--shard", "1/1"],
+        &["--shard", "1/2"],
     ));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let o = crate::common::swirl(&["merge", out]);
+    let _ = crate::common::swirl(&["merge", out]);
+    let table = regions();
+    assert!(
+        table.contains(
+            "**Pending**: the dry map (tiny-map) is unfinished: its refinement's round 0 (the \
+             coarse grid) has 2 of its 4 runs."
+        ),
+        "{table}"
+    );
+    let row = table
+        .lines()
+        .find(|l| l.starts_with("| coordination"))
+        .unwrap_or_else(|| panic!("no verdict row in {table}"));
+    assert_eq!(row.matches("| pending").count(), 5, "{row}");
+    assert!(
+        table.contains("### The places of the dry map (tiny-map) so far under coordination"),
+        "{table}"
+    );
+    // The whole refinement, to its end.
+    let o = crate::common::swirl(&refine_args(file.to_str().unwrap(), out, &[]));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let o = crate::common::swirl(&[
-        "sensitivity",
-        out,
-        "--readings",
-        "coordination",
-        "--regions",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let table = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("the refinement converged"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let table = regions();
     assert!(table.contains("## The regions of the maps"), "{table}");
+    assert!(
+        !table.contains("Pending") && !table.contains("| pending"),
+        "{table}"
+    );
     assert!(
         table.contains("### Extents of the dry map (tiny-map)"),
         "{table}"
     );
     assert!(table.contains("no wet map"), "{table}");
-    // The grid of places, one row per coarse A (two here: the coarse round alone).
+    // The grid of places, one row per A the map has.
+    let text = std::fs::read_to_string(map.join("results.csv")).unwrap();
+    let rows = swirl::study::parse_results(&text, "tiny-map").unwrap();
     let grid = table
         .split("### The places of the dry map (tiny-map) under coordination")
         .nth(1)
         .unwrap_or_else(|| panic!("no grid of places in {table}"));
-    assert!(grid.contains("| A \\ P | 4 | 8 |"), "{grid}");
-    assert_eq!(
-        grid.lines()
-            .filter(|l| l.starts_with("| 6 |") || l.starts_with("| 2 |"))
-            .count(),
-        2,
-        "{grid}"
-    );
+    let mut amplitudes: Vec<String> = rows
+        .iter()
+        .map(|r| format!("| {} |", r.amplitude))
+        .collect();
+    amplitudes.sort();
+    amplitudes.dedup();
+    for a in &amplitudes {
+        assert_eq!(
+            grid.lines().filter(|l| l.starts_with(a.as_str())).count(),
+            1,
+            "{a}: {grid}"
+        );
+    }
     // Claim 7's counts and largest f_hex, from the results under the default (coordination)
     // reading, which is the reading results.csv holds.
-    let text = std::fs::read_to_string(map.join("results.csv")).unwrap();
-    let rows = swirl::study::parse_results(&text, "tiny-map").unwrap();
-    assert_eq!(rows.len(), 4);
+    // Two cycles order none of the runs, so no neighbours straddle the level: the coarse
+    // round was the whole refinement.
+    assert_eq!(rows.len(), 4, "{text}");
     let runs: Vec<Run> = rows
         .iter()
         .map(|r| Run {

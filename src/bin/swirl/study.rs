@@ -328,6 +328,7 @@ fn regions(
     points: &[swirl::study::sensitivity::PointFractions],
     classifiers: &[swirl::study::sensitivity::Classifier],
 ) -> Result<String, String> {
+    use swirl::study::refine;
     use swirl::study::regions::{regions_table, Map};
     let mut maps = Vec::new();
     for dir in dirs {
@@ -367,11 +368,42 @@ fn regions(
                 if other.row.wet { "wet" } else { "dry" }
             ));
         }
+        // The refinement's progress, replayed from the results as the sweep ran them (the
+        // reading the refinement follows), so that an unfinished map is not judged.
+        let lattice = file.lattice(&origin)?;
+        let fidelity = study::Fidelity::parse(&first.row.fidelity)?;
+        let seeds = match (fidelity, &file.quick.seeds) {
+            (study::Fidelity::Quick, Some(s)) => s.clone(),
+            _ => file.seeds.clone(),
+        };
+        let coarse: Vec<_> = file
+            .coarse_plan(fidelity)
+            .points
+            .iter()
+            .filter_map(|p| refine::place_of(p, &lattice))
+            .collect();
+        let samples: Vec<refine::Sample> = own
+            .iter()
+            .filter_map(|p| {
+                let coords = lattice
+                    .keys
+                    .iter()
+                    .map(|key| p.row.get(key))
+                    .collect::<Option<Vec<f64>>>()?;
+                Some(refine::Sample {
+                    coords,
+                    seed: p.row.seed,
+                    value: spec.value_of(p.row.f_hex, p.row.f_sq),
+                })
+            })
+            .collect();
+        let progress = refine::progress(&spec, &lattice, &seeds, coarse, &samples);
         maps.push(Map {
             name,
             wet,
             spec,
-            lattice: file.lattice(&origin)?,
+            lattice,
+            progress,
             points: own,
         });
     }
