@@ -118,7 +118,8 @@ fits_deadline() {
     [ $seed = 1 ] && ( flock 8; seed_scratch "$name" ) 8>"$scratch/seed.lock"
     hours=$("$swirl" sweep "validation/paper/$name.toml" $refine --fidelity paper \
         --shard "$k/$n" --out "$scratch/$name" --estimate 2>/dev/null |
-        sed -nE 's/.*about ([0-9.]+) core-hours still to run.*/\1/p' | tail -n 1)
+        sed -nE -e 's/.*about ([0-9.]+) core-hours still to run.*/\1/p' \
+            -e 's/.*still to run \(about ([0-9.]+) core-hours\).*/\1/p' | tail -n 1)
     [ -n "$hours" ] || return 0
     awk -v h="$hours" -v now="$(date +%s)" -v end="$deadline" 'BEGIN { exit !(now + h * 3600 <= end) }'
 }
