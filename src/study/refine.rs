@@ -885,18 +885,26 @@ mod tests {
         assert_eq!(of(&samples), end);
     }
 
+    /// One line along P, from 0 to 10, and a run on it.
+    fn one_line() -> Lattice {
+        Lattice {
+            keys: vec!["P".into()],
+            coarse: vec![vec![0.0, 10.0]],
+        }
+    }
+
+    fn on_line(p: f64, seed: u64, value: f64) -> Sample {
+        Sample {
+            coords: vec![p],
+            seed,
+            value,
+        }
+    }
+
     #[test]
     fn interpolated_crossing_and_its_error() {
         // One line along P: 0.1 at P = 0 and 0.5 at P = 10 cross 0.25 at P = 3.75.
-        let lattice = Lattice {
-            keys: vec!["P".into()],
-            coarse: vec![vec![0.0, 10.0]],
-        };
-        let run = |p: f64, seed: u64, v: f64| Sample {
-            coords: vec![p],
-            seed,
-            value: v,
-        };
+        let (lattice, run) = (one_line(), on_line);
         let samples = vec![
             run(0.0, 1, 0.08),
             run(0.0, 2, 0.12),
@@ -913,15 +921,7 @@ mod tests {
 
     #[test]
     fn an_end_within_two_standard_errors_of_the_level_is_named() {
-        let lattice = Lattice {
-            keys: vec!["P".into()],
-            coarse: vec![vec![0.0, 10.0]],
-        };
-        let run = |p: f64, seed: u64, v: f64| Sample {
-            coords: vec![p],
-            seed,
-            value: v,
-        };
+        let (lattice, run) = (one_line(), on_line);
         // P = 10 reads 0.232 and 0.270: mean 0.251, se 0.019, within 2 se of the level;
         // P = 0 (0.08, 0.12: mean 0.10, se 0.02) is 7.5 se away.
         let samples = vec![
