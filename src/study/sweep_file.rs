@@ -263,6 +263,14 @@ impl SweepFile {
 
     /// The coarse grid `swirl sweep --refine` starts from: the grid of [`plan`](Self::plan)
     /// with each axis's `coarse` values.
+    /// The seeds of every place at `fidelity`: the quick protocol's own, where it has them.
+    pub fn seeds_at(&self, fidelity: Fidelity) -> Vec<u64> {
+        match (fidelity, &self.quick.seeds) {
+            (Fidelity::Quick, Some(s)) => s.clone(),
+            _ => self.seeds.clone(),
+        }
+    }
+
     pub fn coarse_plan(&self, fidelity: Fidelity) -> Plan {
         let mut coarse = self.clone();
         for a in &mut coarse.vary {

@@ -39,10 +39,7 @@ pub fn sweep_refined(args: &SweepArgs) -> Result<(), String> {
         plan.insert_common(&[format!("protocol.cycles={c}")]);
     }
     study::sweep::refuse_varied_sets(&plan, &args.config.set)?;
-    let seeds: Vec<u64> = match (fidelity, &file.quick.seeds) {
-        (study::Fidelity::Quick, Some(s)) => s.clone(),
-        _ => file.seeds.clone(),
-    };
+    let seeds: Vec<u64> = file.seeds_at(fidelity);
     let mut rounds = Rounds {
         starts: vec![0],
         why: vec!["coarse grid".into(); plan.points.len()],

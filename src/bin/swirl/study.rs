@@ -372,10 +372,7 @@ fn regions(
         // reading the refinement follows), so that an unfinished map is not judged.
         let lattice = file.lattice(&origin)?;
         let fidelity = study::Fidelity::parse(&first.row.fidelity)?;
-        let seeds = match (fidelity, &file.quick.seeds) {
-            (study::Fidelity::Quick, Some(s)) => s.clone(),
-            _ => file.seeds.clone(),
-        };
+        let seeds = file.seeds_at(fidelity);
         let coarse: Vec<_> = file
             .coarse_plan(fidelity)
             .points
