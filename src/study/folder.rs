@@ -254,11 +254,14 @@ pub fn plot_folder(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, Strin
     let out = out.map_or_else(|| dir.to_path_buf(), Path::to_path_buf);
     fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let refined = match &file.refine {
-        Some(r) => Some(crate::study::plot::Refined::of(
-            r,
-            &file.lattice(&dir.join("sweep.toml").display().to_string())?,
-            &rows,
-        )),
+        Some(r) => {
+            let lattice = file.lattice(&dir.join("sweep.toml").display().to_string())?;
+            let fidelity = study::Fidelity::parse(&rows[0].fidelity)?;
+            let progress = file.refinement_progress(r, &lattice, fidelity, &rows);
+            Some(crate::study::plot::Refined::of(
+                r, &lattice, &rows, &progress,
+            ))
+        }
         None => None,
     };
     let mut files = crate::study::plot::figures_refined(

@@ -147,6 +147,28 @@ pub struct Sample {
     pub value: f64,
 }
 
+impl Sample {
+    /// A row of a results table as the refinement reads it: its place in `lattice`'s
+    /// coordinates, its seed, and `spec`'s quantity from the row's own f_hex and f_sq (the
+    /// results as the sweep ran them); `None` when the row lacks one of the lattice's keys.
+    pub fn of_row(
+        spec: &RefineSpec,
+        lattice: &Lattice,
+        row: &crate::study::ResultRow,
+    ) -> Option<Sample> {
+        let coords = lattice
+            .keys
+            .iter()
+            .map(|key| row.get(key))
+            .collect::<Option<Vec<f64>>>()?;
+        Some(Sample {
+            coords,
+            seed: row.seed,
+            value: spec.value_of(row.f_hex, row.f_sq),
+        })
+    }
+}
+
 /// A point to add in the next round, and why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Addition {

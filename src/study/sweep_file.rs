@@ -282,6 +282,30 @@ impl SweepFile {
         coarse.plan(fidelity)
     }
 
+    /// How far this file's refinement (`spec`, on `lattice`) has come, replayed from its
+    /// folder's finished `rows` run at `fidelity`: the rounds `swirl sweep --refine` plans from
+    /// them ([`crate::study::refine::progress`]), whatever order they finished in.
+    pub fn refinement_progress<'a>(
+        &self,
+        spec: &crate::study::refine::RefineSpec,
+        lattice: &crate::study::refine::Lattice,
+        fidelity: Fidelity,
+        rows: impl IntoIterator<Item = &'a ResultRow>,
+    ) -> crate::study::refine::Progress {
+        use crate::study::refine::{place_of, progress, Sample};
+        let coarse = self
+            .coarse_plan(fidelity)
+            .points
+            .iter()
+            .filter_map(|p| place_of(p, lattice))
+            .collect();
+        let samples: Vec<Sample> = rows
+            .into_iter()
+            .filter_map(|r| Sample::of_row(spec, lattice, r))
+            .collect();
+        progress(spec, lattice, &self.seeds_at(fidelity), coarse, &samples)
+    }
+
     /// The grid at `fidelity`: the protocol settings, then the file's `[set]`, then each
     /// point's values.
     pub fn plan(&self, fidelity: Fidelity) -> Plan {

@@ -342,10 +342,19 @@ fn regions_read_a_refined_map_under_every_rule() {
          [[vary]]\nkey = \"P\"\nvalues = [4, 6, 8]\ncoarse = [4, 8]\n\
          [quick]\ncycles = 2\naverage_fraction = 0.5\n\
          [refine]\nquantity = \"f_ordered\"\nlevel = 0.25\nresolution = { A = 2, P = 2 }\n\
-         error = { A = 1, P = 1 }\nmax_seeds = 2\n",
+         error = { A = 1, P = 1 }\nmax_seeds = 2\n\
+         [plot]\nkind = \"diagram\"\nx = \"P\"\ny = \"A\"\nquantities = [\"f_hex\"]\n\
+         ordered_contour = 0.25\n",
     )
     .unwrap();
     let map = dir.join("tiny-map");
+    // Whether the map's figure says that it is unfinished.
+    let drawn_unfinished = || {
+        let o = crate::common::swirl(&["plot", map.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let svg = std::fs::read_to_string(map.join("f_hex.svg")).unwrap();
+        svg.contains("Unfinished map: its refinement's round 0 (the coarse grid) has 2 of")
+    };
     let out = map.to_str().unwrap();
     let regions = || {
         let o = crate::common::swirl(&[
@@ -383,6 +392,7 @@ fn regions_read_a_refined_map_under_every_rule() {
         table.contains("### The places of the dry map (tiny-map) so far under coordination"),
         "{table}"
     );
+    assert!(drawn_unfinished());
     // The whole refinement, to its end.
     let o = crate::common::swirl(&refine_args(file.to_str().unwrap(), out, &[]));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -402,6 +412,7 @@ fn regions_read_a_refined_map_under_every_rule() {
         "{table}"
     );
     assert!(table.contains("no wet map"), "{table}");
+    assert!(!drawn_unfinished());
     // The grid of places, one row per A the map has.
     let text = std::fs::read_to_string(map.join("results.csv")).unwrap();
     let rows = swirl::study::parse_results(&text, "tiny-map").unwrap();

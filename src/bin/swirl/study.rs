@@ -328,7 +328,6 @@ fn regions(
     points: &[swirl::study::sensitivity::PointFractions],
     classifiers: &[swirl::study::sensitivity::Classifier],
 ) -> Result<String, String> {
-    use swirl::study::refine;
     use swirl::study::regions::{regions_table, Map};
     let mut maps = Vec::new();
     for dir in dirs {
@@ -372,29 +371,8 @@ fn regions(
         // reading the refinement follows), so that an unfinished map is not judged.
         let lattice = file.lattice(&origin)?;
         let fidelity = study::Fidelity::parse(&first.row.fidelity)?;
-        let seeds = file.seeds_at(fidelity);
-        let coarse: Vec<_> = file
-            .coarse_plan(fidelity)
-            .points
-            .iter()
-            .filter_map(|p| refine::place_of(p, &lattice))
-            .collect();
-        let samples: Vec<refine::Sample> = own
-            .iter()
-            .filter_map(|p| {
-                let coords = lattice
-                    .keys
-                    .iter()
-                    .map(|key| p.row.get(key))
-                    .collect::<Option<Vec<f64>>>()?;
-                Some(refine::Sample {
-                    coords,
-                    seed: p.row.seed,
-                    value: spec.value_of(p.row.f_hex, p.row.f_sq),
-                })
-            })
-            .collect();
-        let progress = refine::progress(&spec, &lattice, &seeds, coarse, &samples);
+        let progress =
+            file.refinement_progress(&spec, &lattice, fidelity, own.iter().map(|p| &p.row));
         maps.push(Map {
             name,
             wet,

@@ -71,13 +71,20 @@ impl Diagram<'_> {
         (cells, xs, ys, radius)
     }
 
-    /// The caption under the plane: the paper's words, or nothing.
-    fn caption(&self) -> String {
-        if self.paper.trim().is_empty() {
-            String::new()
-        } else {
-            format!("The paper, in brief: {}", self.paper.trim())
+    /// The caption under the plane: whether a refined map is unfinished, then the paper's
+    /// words; empty for neither.
+    pub(super) fn caption(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(unfinished) = self.refined.and_then(|r| r.unfinished.as_deref()) {
+            parts.push(format!(
+                "Unfinished map: {unfinished}; the line and the crossings drawn are those of the \
+                 finished runs."
+            ));
         }
+        if !self.paper.trim().is_empty() {
+            parts.push(format!("The paper, in brief: {}", self.paper.trim()));
+        }
+        parts.join(" ")
     }
 }
 
@@ -309,6 +316,10 @@ pub struct Refined {
     pub spec: crate::study::refine::RefineSpec,
     pub lattice: crate::study::refine::Lattice,
     pub crossings: Vec<crate::study::refine::Crossing>,
+    /// What is still to run while the refinement has not converged
+    /// ([`crate::study::refine::Progress::unfinished`]), said on the figure; `None` once it
+    /// has.
+    pub unfinished: Option<String>,
 }
 
 /// A refined crossing in the plane of a diagram.
@@ -321,32 +332,23 @@ pub struct Mark {
 }
 
 impl Refined {
-    /// The refinement of a sweep's results.
+    /// The refinement of a sweep's results, and how far it has come (`progress`).
     pub fn of(
         spec: &crate::study::refine::RefineSpec,
         lattice: &crate::study::refine::Lattice,
         rows: &[ResultRow],
+        progress: &crate::study::refine::Progress,
     ) -> Refined {
         use crate::study::refine::{crossings, Sample};
         let samples: Vec<Sample> = rows
             .iter()
-            .filter_map(|r| {
-                let coords = lattice
-                    .keys
-                    .iter()
-                    .map(|k| r.get(k))
-                    .collect::<Option<Vec<f64>>>()?;
-                Some(Sample {
-                    coords,
-                    seed: r.seed,
-                    value: spec.value_of(r.f_hex, r.f_sq),
-                })
-            })
+            .filter_map(|r| Sample::of_row(spec, lattice, r))
             .collect();
         Refined {
             crossings: crossings(spec, lattice, &samples),
             spec: spec.clone(),
             lattice: lattice.clone(),
+            unfinished: progress.unfinished(),
         }
     }
 

@@ -524,23 +524,37 @@ mod tests {
 
     #[test]
     fn a_refined_maps_first_points_are_drawn_on_the_plane_of_its_whole_coarse_grid() {
-        use crate::study::refine::{Lattice, RefineSpec};
-        let refined = Refined {
-            spec: RefineSpec {
+        use crate::study::refine::{progress, Lattice, RefineSpec, Sample};
+        let (spec, lattice) = (
+            RefineSpec {
                 quantity: "f_ordered".into(),
                 level: 0.25,
                 resolution: [("A".to_owned(), 1.0), ("P".to_owned(), 1.0)].into(),
                 error: [("A".to_owned(), 0.5), ("P".to_owned(), 0.5)].into(),
                 max_seeds: 3,
             },
-            lattice: Lattice {
+            Lattice {
                 keys: vec!["A".into(), "P".into()],
                 coarse: vec![vec![0.0, 2.0, 4.0], vec![0.0, 2.0, 4.0]],
             },
-            crossings: Vec::new(),
-        };
+        );
         // Two finished points of the nine, both at A = 0.
         let rows = [field_row(0.0, 0.0), field_row(2.0, 0.0)];
+        let coarse: Vec<(Vec<f64>, u64)> = [0.0, 2.0, 4.0]
+            .into_iter()
+            .flat_map(|a| [0.0, 2.0, 4.0].map(|p| (vec![a, p], 1)))
+            .collect();
+        let samples: Vec<Sample> = rows
+            .iter()
+            .filter_map(|r| Sample::of_row(&spec, &lattice, r))
+            .collect();
+        assert_eq!(samples.len(), 2);
+        let refined = Refined {
+            unfinished: progress(&spec, &lattice, &[1], coarse, &samples).unfinished(),
+            spec,
+            lattice,
+            crossings: Vec::new(),
+        };
         let d = Diagram {
             rows: &rows,
             x: "P",
@@ -553,6 +567,26 @@ mod tests {
         };
         let (cells, xs, ys, radius) = d.layout();
         assert_eq!(cells.len(), 2);
+        // The figure says that the map is unfinished, and how far it has come.
+        let said = "Unfinished map: its refinement's round 0 (the coarse grid) has 2 of its 9 \
+                    runs; the line and the crossings drawn are those of the finished runs.";
+        assert_eq!(d.caption(), said);
+        let svg = diagram_svg(&d);
+        for line in crate::io::picture::wrap_words(said, diagram::CAPTION_COLUMNS) {
+            assert!(svg.contains(&escape(&line)), "{line} in the SVG");
+        }
+        let finished = Refined {
+            spec: refined.spec.clone(),
+            lattice: refined.lattice.clone(),
+            crossings: Vec::new(),
+            unfinished: None,
+        };
+        let converged = Diagram {
+            refined: Some(&finished),
+            title: d.title.clone(),
+            ..d
+        };
+        assert_eq!(converged.caption(), "");
         // Both scales span the coarse grid 0 … 4, not the points' 0 … 2 and 0 … 0.
         let grid = Scale::of([0.0, 4.0].into_iter());
         for s in [&xs, &ys] {
