@@ -49,6 +49,43 @@ impl Default for DiskSums {
     }
 }
 
+/// One disk's q6 and neighbour count averaged over the samples of a window at which it had
+/// at least a rule's `min_neighbors` neighbours (`None` when it never had).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeAverage {
+    /// The samples averaged over.
+    pub counted: u32,
+    pub q6: Option<f64>,
+    pub neighbors: Option<f64>,
+}
+
+/// The time average of a disk's sums under `rule`'s neighbour condition.
+fn time_average(d: &DiskSums, rule: &Order) -> TimeAverage {
+    let from = rule.min_neighbors.min(LAST_BIN);
+    let counted: u32 = d.samples[from..].iter().sum();
+    let bonds: u64 = (from..=LAST_BIN)
+        .map(|nb| nb as u64 * d.samples[nb] as u64)
+        .sum();
+    let mean = |total: f64| (counted > 0).then(|| total / counted as f64);
+    TimeAverage {
+        counted,
+        q6: mean(d.q6[from..].iter().sum::<f64>()),
+        neighbors: mean(bonds as f64),
+    }
+}
+
+/// One disk over a window under one rule (`OrderRecord::persistence`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiskPersistence {
+    /// The share of the window's samples at which the rule classes the disk hexagonal.
+    pub hexagonal: f64,
+    /// The share at which it classes it square.
+    pub square: f64,
+    pub average: TimeAverage,
+    /// Its class under the time-averaged reading of the rule.
+    pub time_averaged: OrderClass,
+}
+
 /// The per-disk bond order of every sample of an averaging window.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrderRecord {
@@ -255,32 +292,60 @@ impl OrderRecord {
 
     /// Each disk's class under the time-averaged reading of `rule` (see `Scheme`).
     pub fn time_averaged_classes(&self, rule: &Order) -> Vec<OrderClass> {
-        let samples = self.samples();
         self.sums
             .iter()
-            .map(|d| {
-                let from = rule.min_neighbors.min(LAST_BIN);
-                let counted: u32 = d.samples[from..].iter().sum();
-                if counted == 0 || (2 * counted as usize) < samples {
-                    return OrderClass::Disordered;
+            .map(|d| self.time_averaged_class(time_average(d, rule), rule))
+            .collect()
+    }
+
+    /// The class the time-averaged reading of `rule` gives a disk of this time average: its
+    /// mean q6 and rounded mean neighbour count through `rule`'s windows, disordered when the
+    /// disk had enough neighbours at less than half the window's samples.
+    fn time_averaged_class(&self, average: TimeAverage, rule: &Order) -> OrderClass {
+        let (Some(q6), Some(neighbors)) = (average.q6, average.neighbors) else {
+            return OrderClass::Disordered;
+        };
+        if (2 * average.counted as usize) < self.samples() {
+            return OrderClass::Disordered;
+        }
+        let windows = Order {
+            scheme: Scheme::Windows,
+            ..rule.clone()
+        };
+        classify(
+            Bonds {
+                q6,
+                neighbors: neighbors.round() as usize,
+                hexagonal_symmetry: true,
+            },
+            &windows,
+        )
+    }
+
+    /// Every disk over the window under `rule`: the share of the samples at which the rule
+    /// classes it hexagonal and square, its time average and the class the time-averaged
+    /// reading gives it. A crystal that stays put has disks hexagonal at nearly every
+    /// sample; order that moves from disk to disk has many disks hexagonal at some samples
+    /// and few at most of them, which the time-averaged reading then reads as disordered.
+    pub fn persistence(&self, rule: &Order) -> Vec<DiskPersistence> {
+        let m = self.samples().max(1) as f64;
+        (0..self.disks)
+            .map(|i| {
+                let (mut hex, mut sq) = (0usize, 0usize);
+                for k in 0..self.samples() {
+                    match classify(self.disk(k, i), rule) {
+                        OrderClass::Hexagonal => hex += 1,
+                        OrderClass::Square => sq += 1,
+                        OrderClass::Disordered => {}
+                    }
                 }
-                let q6: f64 = d.q6[from..].iter().sum::<f64>() / counted as f64;
-                let bonds: u64 = (from..=LAST_BIN)
-                    .map(|nb| nb as u64 * d.samples[nb] as u64)
-                    .sum();
-                let neighbors = (bonds as f64 / counted as f64).round() as usize;
-                let windows = Order {
-                    scheme: Scheme::Windows,
-                    ..rule.clone()
-                };
-                classify(
-                    Bonds {
-                        q6,
-                        neighbors,
-                        hexagonal_symmetry: true,
-                    },
-                    &windows,
-                )
+                let average = time_average(&self.sums[i], rule);
+                DiskPersistence {
+                    hexagonal: hex as f64 / m,
+                    square: sq as f64 / m,
+                    time_averaged: self.time_averaged_class(average, rule),
+                    average,
+                }
             })
             .collect()
     }
@@ -413,5 +478,50 @@ mod tests {
         };
         let why = record.refuses(&rule).unwrap();
         assert!(why.contains("1.2") && why.contains("1.3"), "{why}");
+    }
+
+    /// Three disks over four samples under the default reading: one hexagonal throughout,
+    /// one hexagonal at every second sample and fluid between, one square throughout. The
+    /// shares are what the samples say, their mean is the record's instantaneous f_hex, and
+    /// the disk that is hexagonal half the time averages to a q6 between the classes' windows,
+    /// so the time-averaged reading reads it as disordered.
+    #[test]
+    fn persistence_tells_a_crystal_that_stays_from_order_that_comes_and_goes() {
+        let disk = |q6: f64, neighbors: usize| DiskOrder {
+            q6,
+            neighbors,
+            hexagonal_symmetry: neighbors != 4,
+            class: OrderClass::Disordered,
+        };
+        let mut record = OrderRecord::new(1.2, 2);
+        for k in 0..4u64 {
+            let coming = if k % 2 == 0 {
+                disk(0.74, 6)
+            } else {
+                disk(0.30, 6)
+            };
+            record
+                .push(100 * k, &[disk(0.74, 6), coming, disk(0.5863, 4)])
+                .unwrap();
+        }
+        let rule = Order::default();
+        let p = record.persistence(&rule);
+        let shares: Vec<(f64, f64)> = p.iter().map(|d| (d.hexagonal, d.square)).collect();
+        assert_eq!(shares, [(1.0, 0.0), (0.5, 0.0), (0.0, 1.0)]);
+        assert_eq!(p[1].average.counted, 4);
+        assert!((p[1].average.q6.unwrap() - 0.52).abs() < 1e-12);
+        assert_eq!(p[1].average.neighbors, Some(6.0));
+        let classes: Vec<OrderClass> = p.iter().map(|d| d.time_averaged).collect();
+        assert_eq!(
+            classes,
+            [
+                OrderClass::Hexagonal,
+                OrderClass::Disordered,
+                OrderClass::Square
+            ]
+        );
+        assert_eq!(classes, record.time_averaged_classes(&rule));
+        let (hex, sq) = record.fractions(&rule);
+        assert!((hex.mean - 1.5 / 3.0).abs() < 1e-12 && (sq.mean - 1.0 / 3.0).abs() < 1e-12);
     }
 }

@@ -56,9 +56,9 @@ enum Command {
         after_help = "Examples:\n  swirl config                                 # every key with its default\n  swirl config --set wet=true --set A=9.5 > wet.toml && swirl run --config wet.toml"
     )]
     Config(ConfigArgs),
-    /// Print per-disk q6, neighbour count and class of an (extended) XYZ file.
+    /// Print per-disk q6, neighbour count and class of an (extended) XYZ file, or of a run's order record: each disk's share of the samples in each class and its time average.
     #[command(
-        after_help = "Examples:\n  swirl analyze out/snapshot-cycle-0010.xyz    # fractions first, then one CSV row per disk\n  swirl analyze out/snapshot-cycle-0010.xyz --json --set order.cutoff=1.3"
+        after_help = "Examples:\n  swirl analyze out/snapshot-cycle-0010.xyz    # fractions first, then one CSV row per disk\n  swirl analyze out/snapshot-cycle-0010.xyz --json --set order.cutoff=1.3\n  swirl analyze sweep/points/A=5_P=15_seed=1/order-record.bin --reading q6-value\n                                               # how long each disk stays hexagonal"
     )]
     Analyze(AnalyzeArgs),
     /// Run the validation suite and write its report (README.md and its figures, SVG and PNG).
@@ -401,7 +401,7 @@ struct RunArgs {
 
 #[derive(Args)]
 struct AnalyzeArgs {
-    /// The snapshot to analyse.
+    /// The snapshot to analyse (extended XYZ), or a run's order record (order-record.bin).
     file: PathBuf,
     /// Print JSON instead of CSV.
     #[arg(long)]
@@ -805,6 +805,13 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
         .with_overrides(&args.set)
         .map_err(|e| e.to_string())?;
     let mut config = config;
+    let bytes = fs::read(&args.file).map_err(|e| format!("{}: {e}", args.file.display()))?;
+    if swirl::io::order_record::is_order_record(&bytes) {
+        if let Some(name) = &args.reading {
+            config.order = swirl::analysis::order::reading(name)?;
+        }
+        return analyze_record(&args, &bytes, &config.order);
+    }
     if let Some(name) = &args.reading {
         if name == "time-averaged" {
             return Err(
@@ -815,7 +822,10 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
         }
         config.order = swirl::analysis::order::reading(name)?;
     }
-    let snapshot = read_snapshot(&args.file)?;
+    let snapshot = std::str::from_utf8(&bytes)
+        .map_err(|_| "not text: neither an XYZ snapshot nor an order record".to_string())
+        .and_then(|text| xyz::read_frame(text).map_err(|e| e.to_string()))
+        .map_err(|e| format!("{}: {e}", args.file.display()))?;
     let orders = OrderAnalysis::default().analyze(&snapshot.positions, &config.order);
     let f = swirl::analysis::order::fractions(&orders);
     let n = orders.len();
@@ -970,6 +980,114 @@ fn analyze(args: AnalyzeArgs) -> Result<(), String> {
         }
     };
     result.map_err(|e| format!("writing the analysis: {e}"))
+}
+
+/// `swirl analyze order-record.bin`: every disk over the run's averaging window, how long
+/// the rule classes it hexagonal and square and what its time average reads as.
+fn analyze_record(
+    args: &AnalyzeArgs,
+    bytes: &[u8],
+    rule: &swirl::config::Order,
+) -> Result<(), String> {
+    let name = args.file.display();
+    if args.radial.is_some() || args.clusters {
+        return Err(format!(
+            "{name} is an order record: it holds each disk's q6 and neighbour count, not the \
+             positions --radial and --clusters need (give them a snapshot, snapshot-cycle-*.xyz)"
+        ));
+    }
+    let record = swirl::io::order_record::decode(bytes).map_err(|e| format!("{name}: {e}"))?;
+    if let Some(why) = record.refuses(rule) {
+        return Err(format!("{name}: {why}"));
+    }
+    let disks = record.persistence(rule);
+    let n = disks.len().max(1) as f64;
+    let mean = |share: fn(&swirl::analysis::record::DiskPersistence) -> f64| {
+        disks.iter().map(share).sum::<f64>() / n
+    };
+    let (f_hex, f_sq) = (mean(|d| d.hexagonal), mean(|d| d.square));
+    use swirl::analysis::order::OrderClass::{Hexagonal, Square};
+    let averaged = |c| disks.iter().filter(|d| d.time_averaged == c).count() as f64 / n;
+    let mut shares: Vec<f64> = disks.iter().map(|d| d.hexagonal).collect();
+    shares.sort_by(f64::total_cmp);
+    let quantile = |q: f64| {
+        shares
+            .get(((shares.len() as f64 - 1.0) * q).round() as usize)
+            .copied()
+            .unwrap_or(0.0)
+    };
+    let most = disks.iter().filter(|d| 2.0 * d.hexagonal > 1.0).count();
+    let (first, last) = (
+        record.steps.first().copied().unwrap_or(0),
+        record.steps.last().copied().unwrap_or(0),
+    );
+    let rule_text = swirl::analysis::order::describe_rule(rule);
+    let stdout = std::io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    let written = if args.json {
+        let rows: Vec<serde_json::Value> = disks
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                serde_json::json!({
+                    "id": i + 1, "samples_counted": d.average.counted,
+                    "mean_q6": d.average.q6, "mean_neighbors": d.average.neighbors,
+                    "hexagonal_share": d.hexagonal, "square_share": d.square,
+                    "time_averaged_class": d.time_averaged.name(),
+                })
+            })
+            .collect();
+        let doc = serde_json::json!({
+            "disks": record.disks, "samples": record.samples(), "first_step": first,
+            "last_step": last, "cutoff": record.cutoff, "rule": rule_text,
+            "f_hex": f_hex, "f_sq": f_sq,
+            "time_averaged_f_hex": averaged(Hexagonal), "time_averaged_f_sq": averaged(Square),
+            "hexagonal_at_most_samples": most,
+            "hexagonal_share_quantiles": {"0.1": quantile(0.1), "0.5": quantile(0.5), "0.9": quantile(0.9)},
+            "per_disk": rows,
+        });
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&doc).expect("rows serialise")
+        )
+    } else {
+        writeln!(
+            out,
+            "# order record: {} disks, {} samples (steps {first}–{last}), cutoff {} σ; {rule_text}\n\
+             # over the samples: f_hex = {f_hex:.4}, f_sq = {f_sq:.4}; time-averaged: f_hex = {:.4}, f_sq = {:.4}\n\
+             # a disk's hexagonal share of the samples: {:.2} / {:.2} / {:.2} at the 10th / 50th / 90th \
+             percentile of the disks; {most} disks hexagonal at more than half of them\n\
+             id,samples_counted,mean_q6,mean_neighbors,hexagonal_share,square_share,time_averaged_class",
+            record.disks,
+            record.samples(),
+            record.cutoff,
+            averaged(Hexagonal),
+            averaged(Square),
+            quantile(0.1),
+            quantile(0.5),
+            quantile(0.9),
+        )
+        .and_then(|_| {
+            disks.iter().enumerate().try_for_each(|(i, d)| {
+                let opt = |v: Option<f64>, digits: usize| {
+                    v.map_or(String::new(), |v| format!("{v:.digits$}"))
+                };
+                writeln!(
+                    out,
+                    "{},{},{},{},{:.4},{:.4},{}",
+                    i + 1,
+                    d.average.counted,
+                    opt(d.average.q6, 6),
+                    opt(d.average.neighbors, 3),
+                    d.hexagonal,
+                    d.square,
+                    d.time_averaged.name()
+                )
+            })
+        })
+    };
+    written.map_err(|e| format!("writing the analysis: {e}"))
 }
 
 fn validate(args: ValidateArgs) -> Result<(), String> {

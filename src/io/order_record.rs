@@ -37,6 +37,11 @@ fn unzigzag(z: u16) -> i32 {
     (z >> 1) ^ -(z & 1)
 }
 
+/// Whether `bytes` begin as an order record does (its first line).
+pub fn is_order_record(bytes: &[u8]) -> bool {
+    bytes.starts_with(MAGIC.as_bytes()) && bytes.get(MAGIC.len()) == Some(&b'\n')
+}
+
 /// The record as bytes.
 pub fn encode(record: &OrderRecord) -> Vec<u8> {
     let (n, m) = (record.disks, record.samples());

@@ -390,6 +390,83 @@ fn order_records_read_every_reading_like_the_frames() {
         std::fs::remove_file(p.join("frames.txt")).unwrap();
     }
     assert_eq!(readings("records-only"), from_frames, "bit for bit");
+    // `swirl analyze` reads a record disk by disk: the disks' shares of the samples average to
+    // the run's f_hex and f_sq, and their time averages give the time-averaged reading's
+    // fractions, as `swirl sensitivity` gives them.
+    let time_averaged = |point: &str, column: usize| -> f64 {
+        from_frames
+            .lines()
+            .find(|l| l.contains(&format!(",{point},")) && l.contains(",time-averaged,"))
+            .and_then(|l| l.split(',').nth(column))
+            .and_then(|v| v.parse().ok())
+            .unwrap()
+    };
+    for (p, r) in points.iter().zip(rows(&dir)) {
+        let record = p.join("order-record.bin");
+        let json = swirl(&["analyze", "--json", record.to_str().unwrap()]);
+        assert!(
+            json.status.success(),
+            "{}",
+            String::from_utf8_lossy(&json.stderr)
+        );
+        let doc: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+        let per_disk = doc["per_disk"].as_array().unwrap();
+        assert_eq!(per_disk.len(), r.disks);
+        let share = |key: &str| {
+            per_disk
+                .iter()
+                .map(|d| d[key].as_f64().unwrap())
+                .sum::<f64>()
+                / r.disks as f64
+        };
+        // The run averages per-cycle means, the shares all samples at once: the same sum
+        // in another order, equal to rounding.
+        assert!(
+            (share("hexagonal_share") - r.f_hex).abs() < 1e-12,
+            "{}",
+            r.point
+        );
+        assert!(
+            (share("square_share") - r.f_sq).abs() < 1e-12,
+            "{}",
+            r.point
+        );
+        let json = swirl(&[
+            "analyze",
+            "--json",
+            "--reading",
+            "time-averaged",
+            record.to_str().unwrap(),
+        ]);
+        let doc: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+        assert_eq!(
+            doc["time_averaged_f_hex"].as_f64().unwrap(),
+            time_averaged(&r.point, 15)
+        );
+        assert_eq!(
+            doc["time_averaged_f_sq"].as_f64().unwrap(),
+            time_averaged(&r.point, 17)
+        );
+    }
+    let csv = swirl(&[
+        "analyze",
+        points[0].join("order-record.bin").to_str().unwrap(),
+    ]);
+    let text = String::from_utf8_lossy(&csv.stdout);
+    assert!(text.starts_with("# order record: "), "{text}");
+    assert!(
+        text.contains("\nid,samples_counted,mean_q6,mean_neighbors,hexagonal_share,square_share,time_averaged_class\n"),
+        "{text}"
+    );
+    let err = failed(&swirl(&[
+        "analyze",
+        "--clusters",
+        points[0].join("order-record.bin").to_str().unwrap(),
+    ]));
+    assert!(
+        err.contains("order record") && err.contains("snapshot"),
+        "{err}"
+    );
     // Another cutoff needs the frames.
     let err = failed(&swirl(&["sensitivity", d, "--cutoffs", "1.3"]));
     assert!(err.contains("cutoff"), "{err}");
