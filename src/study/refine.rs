@@ -723,8 +723,8 @@ pub fn refinement_md(
         "{}\n",
         if standing.converged {
             format!(
-                "Converged after {} rounds: the last planned nothing.",
-                rounds.starts.len()
+                "Converged after {}: the last planned nothing.",
+                count_of_rounds(rounds.starts.len())
             )
         } else if standing.round_finished {
             format!(
@@ -827,6 +827,12 @@ pub fn refinement_md(
         out.push('\n');
     }
     out
+}
+
+
+/// "1 round", "3 rounds".
+pub fn count_of_rounds(n: usize) -> String {
+    format!("{n} round{}", if n == 1 { "" } else { "s" })
 }
 
 #[cfg(test)]

@@ -177,9 +177,9 @@ pub fn sweep_refined(args: &SweepArgs) -> Result<(), String> {
     }
     write_outputs(&context, &plan, &rounds, &configs, &summaries, converged)?;
     println!(
-        "the refinement converged after {} rounds: {} points; results in {}, why each point \
+        "the refinement converged after {}: {} points; results in {}, why each point \
          was added in {}",
-        rounds.starts.len(),
+        swirl::study::refine::count_of_rounds(rounds.starts.len()),
         plan.points.len(),
         args.out.join("results.csv").display(),
         args.out.join("refinement.md").display()
