@@ -829,7 +829,6 @@ pub fn refinement_md(
     out
 }
 
-
 /// "1 round", "3 rounds".
 pub fn count_of_rounds(n: usize) -> String {
     format!("{n} round{}", if n == 1 { "" } else { "s" })

@@ -188,6 +188,7 @@ pub fn diagram_svg(d: &Diagram) -> String {
             }
             None => format!("dashed: f_hex + f_sq = {level}"),
         };
+        let legend = no_line(rows, x, y, level).unwrap_or(legend);
         let _ = writeln!(
             out,
             r##"<text x="{:.1}" y="{:.1}" fill="#c00">{}</text>"##,
@@ -428,6 +429,9 @@ pub fn diagram_png(d: &Diagram) -> Result<Vec<u8>, String> {
                 r.quantity_label()
             );
         }
+        if let Some(why) = no_line(rows, x, y, level) {
+            note = why;
+        }
     }
     crate::io::picture::plane_png(&crate::io::picture::PlanePicture {
         title: &d.title,
@@ -474,6 +478,31 @@ fn disk_radius(cells: &Cells, grid_x: usize, grid_y: usize, plot_w: f64, plot_h:
     };
     (0.42 * (plot_w / distinct(&|k| k.0, grid_x)).min(plot_h / distinct(&|k| k.1, grid_y)))
         .clamp(4.0, 22.0)
+}
+
+/// Why a diagram has no dashed line at `level`, when every place lies on one side of it:
+/// "no place reaches f_hex + f_sq = 0.6 (the largest is 0.50)", or that every place is at or
+/// above it. `None` when the places straddle the level.
+fn no_line(rows: &[ResultRow], x: &str, y: &str, level: f64) -> Option<String> {
+    let values: Vec<f64> = diagram_cells(rows, x, y)
+        .values()
+        .map(|c| cell(c, "f_ordered").0)
+        .collect();
+    let largest = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let smallest = values.iter().copied().fold(f64::INFINITY, f64::min);
+    if values.is_empty() {
+        None
+    } else if largest < level {
+        Some(format!(
+            "no place reaches f_hex + f_sq = {level} (the largest is {largest:.2}): no line"
+        ))
+    } else if smallest >= level {
+        Some(format!(
+            "every place is at or above f_hex + f_sq = {level} (the smallest is {smallest:.2}): no line"
+        ))
+    } else {
+        None
+    }
 }
 
 /// The rows the dashed line is drawn through: a refined map's coarse grid (marching squares

@@ -448,8 +448,31 @@ mod tests {
                 }
             }
         }
-        // Outside the field's range: no line.
+        // Outside the field's range: no line, and the legend says why instead of naming a
+        // dashed line that is not drawn. The field's largest value is (2 + 2)/8 = 0.5.
         assert!(contour_segments(&rows, "P", "A", 0.9).is_empty());
+        let legend = |level: f64| {
+            let d = Diagram {
+                rows: &rows,
+                x: "P",
+                y: "A",
+                quantity: "f_hex",
+                title: "linear field".into(),
+                contour: Some(level),
+                paper: "",
+                refined: None,
+            };
+            diagram_svg(&d)
+        };
+        let above = legend(0.9);
+        assert!(
+            above.contains("no place reaches f_hex + f_sq = 0.9 (the largest is 0.50): no line"),
+            "{above}"
+        );
+        assert!(!above.contains("dashed:"));
+        assert!(legend(0.0)
+            .contains("every place is at or above f_hex + f_sq = 0 (the smallest is 0.00)"));
+        assert!(legend(0.3).contains("dashed: f_hex + f_sq = 0.3"));
         // The diagram as SVG and as PNG from the same cells: each point's disk in the PNG has
         // the colour its value has in the SVG.
         let spec = PlotSpec {
